@@ -7,9 +7,27 @@
 //!   and the antenna attitude (backshell wrap-around patch antenna along −v_rel with a
 //!   parachute wrist motion; lander helix up after separation).
 //!
+//! * [`track`] — the lander over the whole relay timeline (approach conic before entry, EDL,
+//!   surface) with its active antenna's attitude.
+//! * [`relay`] — relay assets (orbiters, flybys, Earth stations) and the lander → asset link
+//!   at one time (range, cone/clock, occultation, elevation, link equation).
+//! * [`dte`] — direct-to-Earth geometry per launch date (paper Table 1), sub-Mars point.
+//! * [`phasing`] — the orbiter phasing map and window (paper Fig. 6).
+//! * [`marco_map`] — the flyby B-plane target map and best targets (paper Fig. 7).
+//! * [`design`] — `marsnet link design`: all of the above on the nominal trajectory.
+//! * [`scenario`] — the `link` scenario (embedded `insight-2018`).
+//!
 //! SI units inside (m, s, rad, kg); names carry the units at the boundaries (`_deg`, `_m_s`).
 
+pub mod design;
+pub mod dte;
 pub mod edl;
+pub mod marco_map;
+pub mod phasing;
+pub mod relay;
+pub mod scenario;
+pub mod summary;
+pub mod track;
 
 pub use edl::{
     Attitude, EdlConfig, EdlError, EdlEvents, EdlSample, EdlTrajectory, LandingSiteOptions,

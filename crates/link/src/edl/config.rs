@@ -31,7 +31,7 @@ pub enum VelocityFrame {
 
 /// The entry interface state (t = 0), angles in degrees.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct EntryState {
     /// Geocentric latitude, deg.
     pub lat_deg: f64,
@@ -79,7 +79,7 @@ impl EntryState {
 
 /// Hypersonic aeroshell (70° sphere-cone).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct Aeroshell {
     /// Entry mass, kg.
     pub entry_mass_kg: f64,
@@ -124,7 +124,7 @@ pub enum ParachuteTrigger {
 
 /// Disk-gap-band parachute and the capsule drag under it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct Parachute {
     /// Nominal diameter, m.
     pub diameter_m: f64,
@@ -147,7 +147,7 @@ impl Parachute {
 
 /// Event timing after parachute deploy and the separation trigger.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct Sequence {
     /// Heat-shield jettison after parachute deploy, s.
     pub heatshield_delay_s: f64,
@@ -163,7 +163,7 @@ pub struct Sequence {
 
 /// Kinematic powered descent from lander separation to touchdown.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct PoweredDescent {
     /// Vertical touchdown speed, m/s.
     pub touchdown_speed_m_s: f64,
@@ -174,7 +174,7 @@ pub struct PoweredDescent {
 
 /// Antenna attitude stand-ins.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct AttitudeConfig {
     /// Roll (clock) angle of the backshell about its boresight, deg (uncontrolled; constant).
     pub roll_deg: f64,
@@ -188,7 +188,7 @@ pub struct AttitudeConfig {
 
 /// Speed of sound a = √(γ R T) from the atmosphere table's temperature.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct SpeedOfSound {
     /// Ratio of specific heats γ (CO₂ atmosphere).
     pub gamma: f64,
@@ -200,7 +200,7 @@ pub struct SpeedOfSound {
 
 /// Every input of an EDL trajectory.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct EdlConfig {
     /// The planet.
     pub body: Body,
@@ -389,3 +389,24 @@ impl Default for EdlConfig {
 /// Default separation height above the surface, m: chosen so that, with the default stand-ins,
 /// separation → touchdown takes ≈ 41 s in the kinematic powered-descent model.
 pub const DEFAULT_SEPARATION_HEIGHT_M: f64 = 1_010.0;
+
+macro_rules! insight_default {
+    ($($ty:ident => $field:ident),* $(,)?) => {
+        $(impl Default for $ty {
+            /// The field of [`EdlConfig::insight`] (so partial scenario tables keep the rest).
+            fn default() -> Self {
+                EdlConfig::insight().$field
+            }
+        })*
+    };
+}
+
+insight_default!(
+    EntryState => entry,
+    Aeroshell => aeroshell,
+    Parachute => parachute,
+    Sequence => sequence,
+    PoweredDescent => powered_descent,
+    AttitudeConfig => attitude,
+    SpeedOfSound => speed_of_sound,
+);

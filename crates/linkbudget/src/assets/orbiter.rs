@@ -441,6 +441,54 @@ pub fn raan_for_local_time(
     Ok((sun_ra + (ltan_hours - 12.0) * PI / 12.0).rem_euclid(TAU))
 }
 
+/// Mars's equation of time EOT = LTST − LMST in degrees (divide by 15 for hours) at `tdb_s`
+/// (TDB ≈ TT seconds past J2000), after Allison & McEwen (2000), "A post-Pathfinder evaluation
+/// of areocentric solar coordinates…", Planet. Space Sci. 48, 215 (the Mars24 algorithm):
+///
+/// * Δt = JD_TT − 2451545.0 days; M = 19.3871° + 0.52402073° Δt (B-1);
+///   α_FMS = 270.3871° + 0.524038496° Δt (B-2);
+/// * PBS = Σ A_i cos(0.985626° Δt / τ_i + φ_i) over the seven planetary perturbations (B-3);
+/// * ν − M = (10.691 + 3.0e-7 Δt) sin M + 0.623 sin 2M + 0.050 sin 3M + 0.005 sin 4M
+///   + 0.0005 sin 5M + PBS (B-4); L_s = α_FMS + (ν − M) (B-5);
+/// * EOT = 2.861 sin 2L_s − 0.071 sin 4L_s + 0.002 sin 6L_s − (ν − M) (C-1).
+///
+/// Use it to turn a node local *mean* solar time into the local *true* solar time that
+/// [`raan_for_local_time`] takes with the true Sun: LTST = LMST + EOT/15.
+pub fn mars_equation_of_time_deg(tdb_s: f64) -> f64 {
+    let (eot, _) = mars_solar_longitude(tdb_s);
+    eot
+}
+
+/// (EOT, L_s) in degrees at `tdb_s` ([`mars_equation_of_time_deg`]).
+pub fn mars_solar_longitude(tdb_s: f64) -> (f64, f64) {
+    const PBS: [(f64, f64, f64); 7] = [
+        (0.0071, 2.2353, 49.409),
+        (0.0057, 2.7543, 168.173),
+        (0.0039, 1.1177, 191.837),
+        (0.0037, 15.7866, 21.736),
+        (0.0021, 2.1354, 15.704),
+        (0.0020, 2.4694, 95.528),
+        (0.0018, 32.8493, 49.095),
+    ];
+    let dt = tdb_s / 86_400.0;
+    let m = (19.3871 + 0.524_020_73 * dt).to_radians();
+    let a_fms = 270.3871 + 0.524_038_496 * dt;
+    let pbs: f64 = PBS
+        .iter()
+        .map(|(a, tau, phi)| a * (0.985_626 * dt / tau + phi).to_radians().cos())
+        .sum();
+    let nu_m = (10.691 + 3.0e-7 * dt) * m.sin()
+        + 0.623 * (2.0 * m).sin()
+        + 0.050 * (3.0 * m).sin()
+        + 0.005 * (4.0 * m).sin()
+        + 0.0005 * (5.0 * m).sin()
+        + pbs;
+    let ls = (a_fms + nu_m).rem_euclid(360.0);
+    let l = ls.to_radians();
+    let eot = 2.861 * (2.0 * l).sin() - 0.071 * (4.0 * l).sin() + 0.002 * (6.0 * l).sin() - nu_m;
+    (eot, ls)
+}
+
 /// Inclination (rad, > 90°) that makes Ω̇ equal `rate_rad_s` (e.g.
 /// [`MARS_SUN_SYNCHRONOUS_RATE_RAD_S`]) for semi-major axis `a_m` and eccentricity `e`:
 /// cos i = −Ω̇ / ((3/2) n J2 (R/p)²).
@@ -500,6 +548,23 @@ pub fn mro_standin(epoch_tdb_s: f64, sun_icrf: &Vector3<f64>) -> Result<Orbiter,
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Allison & McEwen (2000) / Mars24 worked example, 2000-01-06 00:00 UTC
+    /// (JD_TT 2451549.50074): L_s = 277.18758°, ν − M = 4.44193°, EOT = −5.18560° (values as
+    /// published with the Mars24 algorithm; EOT here is re-evaluated from those L_s and ν − M:
+    /// 2.861 sin 2L_s − 0.071 sin 4L_s + 0.002 sin 6L_s − (ν − M)).
+    #[test]
+    fn equation_of_time_mars24_example() {
+        let tdb = 4.50074 * 86_400.0;
+        let (eot, ls) = mars_solar_longitude(tdb);
+        let ls_ref: f64 = 277.18758;
+        let l = ls_ref.to_radians();
+        let eot_ref =
+            2.861 * (2.0 * l).sin() - 0.071 * (4.0 * l).sin() + 0.002 * (6.0 * l).sin() - 4.44193;
+        println!("Ls: expected {ls_ref}, got {ls:.5}; EOT: expected {eot_ref:.5}, got {eot:.5}");
+        assert!((ls - ls_ref).abs() < 2e-4);
+        assert!((eot - eot_ref).abs() < 2e-4);
+    }
     use marsnet_dynamics::conics::propagate_kepler;
     use marsnet_dynamics::mars_orientation::prime_meridian_rad;
 

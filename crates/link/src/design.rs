@@ -1,0 +1,313 @@
+//! `marsnet link design`: the nominal EDL and every product of 30-link.md product 1.
+//!
+//! Order: ephemeris (VSOP87A tabulated hourly around the entry day) → EDL (entry point solved
+//! for the landing site) → lander track → relay assets → per-asset series on the timeline grid
+//! and values at the events → DTE table and sub-Mars point → phasing map → flyby target map.
+
+use marsnet_dynamics::ephemeris::Body as Planet;
+use marsnet_dynamics::ephemeris::frames::ecliptic_to_icrf;
+use marsnet_dynamics::ephemeris::{Ephemeris, EphemerisError, TabulatedEphemeris, Vsop87Ephemeris};
+use marsnet_dynamics::lambert::{TransferType, lambert_type};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+use crate::dte::{DteRow, SubMarsRow, dte_table, sub_mars_series};
+use crate::edl::{
+    EdlError, LandingSiteOptions, fly_edl, nominal_atmosphere, solve_for_landing_site,
+};
+use crate::marco_map::{MarcoMap, marco_map};
+use crate::phasing::{PhasingMap, phasing_map};
+use crate::relay::{
+    Epoch, LanderApproach, LinkSample, RelayAsset, RelayError, Transmitter, build_assets, evaluate,
+    lander_approach,
+};
+use crate::scenario::LinkScenario;
+use crate::track::{LanderState, LanderTrack};
+
+/// Failure of `link design`.
+#[derive(Debug, thiserror::Error)]
+pub enum DesignError {
+    /// A scenario value that only fails when used.
+    #[error("scenario: {0}")]
+    Scenario(String),
+    /// Ephemeris.
+    #[error("ephemeris")]
+    Ephemeris(#[from] EphemerisError),
+    /// EDL.
+    #[error("EDL trajectory")]
+    Edl(#[from] EdlError),
+    /// Atmosphere.
+    #[error("atmosphere")]
+    Atmosphere(#[from] marsnet_atmosphere::AtmosphereError),
+    /// Relay geometry.
+    #[error("relay geometry")]
+    Relay(#[from] RelayError),
+}
+
+/// The events at which per-asset values are reported, with their summary keys.
+pub const EVENT_KEYS: [&str; 5] = [
+    "entry",
+    "parachute",
+    "lander_separation",
+    "td_plus_1min",
+    "td_plus_5min",
+];
+
+/// One asset's results.
+#[derive(Debug, Clone)]
+pub struct AssetResult {
+    /// The asset.
+    pub asset: RelayAsset,
+    /// The link on the timeline grid.
+    pub series: Vec<LinkSample>,
+    /// The link at [`EVENT_KEYS`] times.
+    pub at_events: Vec<LinkSample>,
+}
+
+/// Everything `link design` computes.
+#[derive(Debug, Clone)]
+pub struct LinkDesign {
+    /// Entry epoch, TDB s past J2000.
+    pub entry_tdb_s: f64,
+    /// The lander track (EDL inside).
+    pub track: LanderTrack,
+    /// Landing-site targeting: miss (m) and iterations (None when not solved).
+    pub site_solution: Option<(f64, usize)>,
+    /// Timeline grid, s since entry.
+    pub times_s: Vec<f64>,
+    /// Lander on the grid.
+    pub lander: Vec<LanderState>,
+    /// Event times matching [`EVENT_KEYS`], s since entry.
+    pub event_times_s: [f64; 5],
+    /// Per asset.
+    pub assets: Vec<AssetResult>,
+    /// The lander's approach conic (flyby B-plane frame).
+    pub approach: LanderApproach,
+    /// Lambert (Earth at launch → Mars at entry) arrival v∞, ICRF, m/s.
+    pub lambert_vinf_icrf_m_s: Option<Vector3<f64>>,
+    /// DTE table.
+    pub dte: Vec<DteRow>,
+    /// Sub-Mars point.
+    pub sub_mars: Vec<SubMarsRow>,
+    /// Phasing map.
+    pub phasing: PhasingMap,
+    /// Flyby target map.
+    pub marco: MarcoMap,
+}
+
+/// The planetary ephemeris of a run: VSOP87A tabulated hourly over the entry epochs ± 1 day.
+///
+/// # Errors
+/// [`DesignError`].
+pub fn ephemeris(sc: &LinkScenario) -> Result<(TabulatedEphemeris, f64), DesignError> {
+    let entry = sc.entry_tdb_s().map_err(DesignError::Scenario)?;
+    let mut t0 = entry;
+    let mut t1 = entry;
+    for c in &sc.dte.cases {
+        let t = marsnet_dynamics::time::parse_utc(&c.entry_utc)
+            .map(marsnet_dynamics::time::tdb_seconds_j2000)
+            .map_err(|e| DesignError::Scenario(format!("dte entry_utc: {e}")))?;
+        t0 = t0.min(t);
+        t1 = t1.max(t);
+    }
+    let pad = 86_400.0 + sc.dte.set_search_h * 3600.0;
+    let table = TabulatedEphemeris::new(
+        &Vsop87Ephemeris::new(),
+        &[Planet::Earth, Planet::Mars],
+        t0 - 86_400.0,
+        t1 + pad,
+        3600.0,
+    )?;
+    Ok((table, entry))
+}
+
+/// The time grid `[start, touchdown + after]` every `step` (the last point at the end).
+pub fn time_grid(start_s: f64, end_s: f64, step_s: f64) -> Vec<f64> {
+    let n = ((end_s - start_s) / step_s).floor() as usize;
+    let mut t: Vec<f64> = (0..=n).map(|k| start_s + step_s * k as f64).collect();
+    if t.last().is_some_and(|&l| end_s - l > 1e-9) {
+        t.push(end_s);
+    }
+    t
+}
+
+/// The nominal lander track of the scenario (entry point solved for the site if asked).
+///
+/// # Errors
+/// [`DesignError`].
+pub fn nominal_track(
+    sc: &LinkScenario,
+) -> Result<(LanderTrack, Option<(f64, usize)>), DesignError> {
+    let table = nominal_atmosphere()?;
+    let mut cfg = sc.edl;
+    cfg.output_step_s = cfg.output_step_s.min(sc.timeline.step_s);
+    if sc.mission.solve_entry_for_site {
+        let s = solve_for_landing_site(
+            &cfg,
+            &table,
+            sc.mission.site_lat_deg,
+            sc.mission.site_lon_deg,
+            &LandingSiteOptions::default(),
+        )?;
+        Ok((
+            LanderTrack::new(s.trajectory),
+            Some((s.miss_m, s.iterations)),
+        ))
+    } else {
+        Ok((LanderTrack::new(fly_edl(&cfg, &table)?), None))
+    }
+}
+
+/// Lambert arrival v∞ (Type 1 about the ecliptic pole, μ_Sun of DE421).
+fn lambert_vinf(sc: &LinkScenario, entry_tdb_s: f64) -> Option<Vector3<f64>> {
+    const MU_SUN: f64 = 1.327_124_400_18e20;
+    let launch = sc.launch_tdb_s().ok()?;
+    let v = Vsop87Ephemeris::new();
+    let e = v.state_icrf(Planet::Earth, launch).ok()?;
+    let m = v.state_icrf(Planet::Mars, entry_tdb_s).ok()?;
+    let r1 = e.fixed_rows::<3>(0).into_owned();
+    let r2 = m.fixed_rows::<3>(0).into_owned();
+    let pole = ecliptic_to_icrf(&Vector3::z());
+    let sol = lambert_type(
+        &r1,
+        &r2,
+        entry_tdb_s - launch,
+        MU_SUN,
+        TransferType::Type1,
+        &pole,
+    )
+    .ok()?;
+    Some(sol.v2_m_s - m.fixed_rows::<3>(3))
+}
+
+/// Run the design.
+///
+/// # Errors
+/// [`DesignError`].
+pub fn run(sc: &LinkScenario) -> Result<LinkDesign, DesignError> {
+    let (eph, entry) = ephemeris(sc)?;
+    run_with(sc, &eph, entry)
+}
+
+/// Run the design with a given ephemeris.
+///
+/// # Errors
+/// [`DesignError`].
+pub fn run_with(
+    sc: &LinkScenario,
+    eph: &dyn Ephemeris,
+    entry: f64,
+) -> Result<LinkDesign, DesignError> {
+    let ep = Epoch {
+        eph,
+        entry_tdb_s: entry,
+    };
+    let (track, site_solution) = nominal_track(sc)?;
+    let approach = lander_approach(&track, entry)?;
+    let tx = Transmitter::from_scenario(sc)?;
+    let assets = build_assets(sc, ep, &track, &approach.vinf_icrf_m_s)?;
+    let ev = track.edl.events;
+    let td = ev.touchdown_s;
+    let times = time_grid(
+        sc.timeline.start_s,
+        td + sc.timeline.after_touchdown_s,
+        sc.timeline.step_s,
+    );
+    let lander = track.states(&times)?;
+    let event_times = [
+        0.0,
+        ev.parachute_s,
+        ev.lander_separation_s,
+        td + 60.0,
+        td + 300.0,
+    ];
+    let event_states: Vec<LanderState> = event_times
+        .iter()
+        .map(|&t| track.state_at(t))
+        .collect::<Result<_, _>>()?;
+    let results: Vec<AssetResult> = assets
+        .into_par_iter()
+        .map(|asset| -> Result<AssetResult, RelayError> {
+            let series = lander
+                .iter()
+                .map(|l| Ok(evaluate(&asset, &tx, l, &asset.point_at(ep, l.t_s)?)))
+                .collect::<Result<Vec<_>, RelayError>>()?;
+            let at_events = event_states
+                .iter()
+                .map(|l| Ok(evaluate(&asset, &tx, l, &asset.point_at(ep, l.t_s)?)))
+                .collect::<Result<Vec<_>, RelayError>>()?;
+            Ok(AssetResult {
+                asset,
+                series,
+                at_events,
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let dte = dte_table(sc, eph, &track)?;
+    let sub_mars = sub_mars_series(
+        eph,
+        entry,
+        sc.timeline.start_s,
+        td + sc.timeline.after_touchdown_s,
+        sc.dte.sub_mars_step_s,
+    )?;
+    let orbiter = results
+        .iter()
+        .find(|r| r.asset.name == sc.phasing.orbiter)
+        .ok_or_else(|| {
+            DesignError::Scenario(format!(
+                "phasing.orbiter `{}` not found",
+                sc.phasing.orbiter
+            ))
+        })?;
+    let phasing = phasing_map(
+        &sc.phasing,
+        &orbiter.asset,
+        &tx,
+        ep,
+        &track,
+        sc.timeline.start_s,
+        sc.timeline.after_touchdown_s,
+    )?;
+    let flyby_cfg = sc
+        .flybys
+        .iter()
+        .find(|f| f.name == sc.marco_map.flyby)
+        .ok_or_else(|| {
+            DesignError::Scenario(format!(
+                "marco_map.flyby `{}` not found",
+                sc.marco_map.flyby
+            ))
+        })?;
+    let template = results
+        .iter()
+        .find(|r| r.asset.name == flyby_cfg.name)
+        .map(|r| r.asset.clone())
+        .ok_or_else(|| DesignError::Scenario("marco_map.flyby not built".into()))?;
+    let marco = marco_map(
+        &sc.marco_map,
+        flyby_cfg,
+        &template,
+        &tx,
+        ep,
+        &track,
+        &sc.timeline,
+        &approach,
+        &sc.transmitter.plasma,
+    )?;
+    Ok(LinkDesign {
+        entry_tdb_s: entry,
+        lambert_vinf_icrf_m_s: lambert_vinf(sc, entry),
+        track,
+        site_solution,
+        times_s: times,
+        lander,
+        event_times_s: event_times,
+        assets: results,
+        approach,
+        dte,
+        sub_mars,
+        phasing,
+        marco,
+    })
+}

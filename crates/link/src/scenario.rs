@@ -1,0 +1,974 @@
+//! The `link` scenario: InSight 2018 EDL relay inputs (Wallace et al.), units in the key names.
+//!
+//! Defaults are the embedded `insight-2018` scenario (`configs/scenarios/insight-2018.toml`
+//! spells them out with their sources). Most radio numbers of the paper are not public: every
+//! such value is a labelled stand-in (see `configs/antennas/README.md` and the TOML comments);
+//! real values replace them without code changes.
+//!
+//! Antenna patterns are CSV files ([`marsnet_linkbudget::pattern`]); a value
+//! `builtin:<name>` selects one of the stand-ins compiled into the binary
+//! ([`BUILTIN_PATTERNS`]), anything else is a path (relative to the scenario file).
+
+use marsnet_dynamics::time::{parse_utc, tdb_seconds_j2000};
+use marsnet_linkbudget::budget::{INSIGHT_UHF_HZ, LinkParams, PlasmaWindow};
+use marsnet_linkbudget::pattern::GainPattern;
+use marsnet_scenario::{Invalid, Validate, check};
+use serde::{Deserialize, Serialize};
+
+use crate::edl::EdlConfig;
+
+/// Stand-in antenna tables compiled into the binary: (`builtin:` name, CSV text).
+pub const BUILTIN_PATTERNS: &[(&str, &str)] = &[
+    (
+        "wpa-insight-standin",
+        include_str!("../../../configs/antennas/wpa_insight_standin.csv"),
+    ),
+    (
+        "lander-helix-standin",
+        include_str!("../../../configs/antennas/lander_helix_standin.csv"),
+    ),
+    (
+        "mro-helix-standin",
+        include_str!("../../../configs/antennas/mro_helix_standin.csv"),
+    ),
+    (
+        "marco-uhf-standin",
+        include_str!("../../../configs/antennas/marco_uhf_standin.csv"),
+    ),
+    (
+        "dish-100m-standin",
+        include_str!("../../../configs/antennas/dish_100m_standin.csv"),
+    ),
+];
+
+/// Load an antenna pattern named by a scenario value (`builtin:<name>` or a file path).
+///
+/// # Errors
+/// An unknown builtin name (the message lists the known ones) or the pattern reader's error.
+pub fn load_pattern(spec: &str) -> Result<GainPattern, String> {
+    if let Some(name) = spec.strip_prefix("builtin:") {
+        let (_, text) = BUILTIN_PATTERNS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| {
+                let known: Vec<_> = BUILTIN_PATTERNS.iter().map(|(n, _)| *n).collect();
+                format!(
+                    "unknown builtin pattern `{name}`; known: {}",
+                    known.join(", ")
+                )
+            })?;
+        GainPattern::from_csv(text, spec).map_err(|e| e.to_string())
+    } else {
+        GainPattern::from_file(spec).map_err(|e| e.to_string())
+    }
+}
+
+/// Epochs and the landing site.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MissionConfig {
+    /// Launch epoch, UTC (for the Lambert approach v∞ reported beside the EDL's own).
+    pub launch_utc: String,
+    /// Entry interface epoch, UTC, spacecraft event time.
+    pub entry_utc: String,
+    /// Landing site planetocentric latitude, deg.
+    pub site_lat_deg: f64,
+    /// Landing site east longitude, deg.
+    pub site_lon_deg: f64,
+    /// Solve the entry latitude/longitude so that touchdown is at the site
+    /// ([`crate::solve_for_landing_site`]); false: fly `edl.entry` as given.
+    pub solve_entry_for_site: bool,
+}
+
+impl Default for MissionConfig {
+    fn default() -> Self {
+        Self {
+            launch_utc: "2018-05-05T11:05:00 UTC".into(),
+            entry_utc: "2018-11-26T19:39:03 UTC".into(),
+            site_lat_deg: 4.502,
+            site_lon_deg: 135.623,
+            solve_entry_for_site: true,
+        }
+    }
+}
+
+/// The common time grid, s relative to entry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TimelineConfig {
+    /// First time, s since entry (InSight: cruise-stage separation and carrier at E−7 min).
+    pub start_s: f64,
+    /// Last time after touchdown, s.
+    pub after_touchdown_s: f64,
+    /// Grid step, s.
+    pub step_s: f64,
+    /// Start of the 8 kb/s relay (requirement window), s since entry.
+    pub relay_start_s: f64,
+}
+
+impl Default for TimelineConfig {
+    fn default() -> Self {
+        Self {
+            start_s: -420.0,
+            after_touchdown_s: 300.0,
+            step_s: 1.0,
+            relay_start_s: -120.0,
+        }
+    }
+}
+
+/// The lander's transmitter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TransmitterConfig {
+    /// Carrier frequency, Hz.
+    pub frequency_hz: f64,
+    /// RF output power, dBm (stand-in).
+    pub tx_power_dbm: f64,
+    /// Transmit circuit loss, dB (stand-in).
+    pub tx_circuit_loss_db: f64,
+    /// Backshell wrap-around patch antenna pattern (cone from the backshell apex).
+    pub wpa_pattern: String,
+    /// Lander deck helix pattern (cone from local vertical after separation).
+    pub helix_pattern: String,
+    /// Entry-plasma attenuation window (attenuation 0 disables it).
+    pub plasma: PlasmaWindow,
+}
+
+impl Default for TransmitterConfig {
+    fn default() -> Self {
+        let p = LinkParams::default();
+        Self {
+            frequency_hz: INSIGHT_UHF_HZ,
+            tx_power_dbm: p.tx_power_dbm,
+            tx_circuit_loss_db: p.tx_circuit_loss_db,
+            wpa_pattern: "builtin:wpa-insight-standin".into(),
+            helix_pattern: "builtin:lander-helix-standin".into(),
+            plasma: PlasmaWindow::default(),
+        }
+    }
+}
+
+/// Receive side of one asset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ReceiverConfig {
+    /// Receive antenna pattern.
+    pub pattern: String,
+    /// Receive circuit loss, dB.
+    pub rx_circuit_loss_db: f64,
+    /// Polarisation loss, dB.
+    pub polarization_loss_db: f64,
+    /// Other losses, dB.
+    pub other_loss_db: f64,
+    /// Threshold, dBm.
+    pub threshold_dbm: f64,
+}
+
+impl Default for ReceiverConfig {
+    fn default() -> Self {
+        let p = LinkParams::default();
+        Self {
+            pattern: "builtin:mro-helix-standin".into(),
+            rx_circuit_loss_db: p.rx_circuit_loss_db,
+            polarization_loss_db: p.polarization_loss_db,
+            other_loss_db: p.other_loss_db,
+            threshold_dbm: p.threshold_dbm,
+        }
+    }
+}
+
+/// An orbiter on a sun-synchronous frozen orbit from mean elements (MRO stand-in).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct OrbiterConfig {
+    /// Name (unique among the assets).
+    pub name: String,
+    /// Periapsis altitude above the mean radius 3389.5 km, km.
+    pub periapsis_altitude_km: f64,
+    /// Apoapsis altitude, km.
+    pub apoapsis_altitude_km: f64,
+    /// Argument of periapsis, deg (MRO: 270, periapsis over the south pole; held frozen).
+    pub argp_deg: f64,
+    /// Local solar time of the ascending node, h.
+    pub ltan_h: f64,
+    /// `ltan_h` is local *mean* solar time (MRO's convention); false: local true solar time.
+    pub ltan_is_mean_solar_time: bool,
+    /// Mean anomaly at the entry epoch, deg (the phasing variable).
+    pub mean_anomaly_at_entry_deg: f64,
+    /// Receiver (pattern cone measured from nadir).
+    pub receiver: ReceiverConfig,
+}
+
+impl Default for OrbiterConfig {
+    fn default() -> Self {
+        Self {
+            name: "MRO".into(),
+            periapsis_altitude_km: 255.0,
+            apoapsis_altitude_km: 320.0,
+            argp_deg: 270.0,
+            ltan_h: 15.0,
+            ltan_is_mean_solar_time: true,
+            mean_anomaly_at_entry_deg: 70.0,
+            receiver: ReceiverConfig::default(),
+        }
+    }
+}
+
+/// A flyby spacecraft on a Mars hyperbola (MarCO).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FlybyConfig {
+    /// Name.
+    pub name: String,
+    /// B·R, km (B-plane of the lander's incoming asymptote, T̂ ⟂ Mars pole).
+    pub b_r_km: f64,
+    /// B·T, km.
+    pub b_t_km: f64,
+    /// Periapsis epoch, s after entry.
+    pub periapsis_after_entry_s: f64,
+    /// The UHF boresight is held fixed in inertial space, pointed at the nominal lander
+    /// position at this time (s after entry): a stand-in for MarCO's Earth-pointed attitude.
+    pub boresight_reference_s: f64,
+    /// Receiver.
+    pub receiver: ReceiverConfig,
+}
+
+impl Default for FlybyConfig {
+    fn default() -> Self {
+        Self {
+            name: "MarCO".into(),
+            b_r_km: 0.0,
+            b_t_km: 8000.0,
+            periapsis_after_entry_s: 600.0,
+            boresight_reference_s: 200.0,
+            receiver: ReceiverConfig {
+                pattern: "builtin:marco-uhf-standin".into(),
+                ..ReceiverConfig::default()
+            },
+        }
+    }
+}
+
+/// An Earth radio telescope.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StationConfig {
+    /// Name.
+    pub name: String,
+    /// WGS84 geodetic latitude, deg.
+    pub lat_deg: f64,
+    /// East longitude, deg.
+    pub lon_deg: f64,
+    /// Height above the ellipsoid, m.
+    pub height_m: f64,
+    /// Lowest Mars elevation at the station for a link, deg.
+    pub elevation_mask_deg: f64,
+    /// Receiver (the dish tracks Mars's centre).
+    pub receiver: ReceiverConfig,
+}
+
+impl Default for StationConfig {
+    fn default() -> Self {
+        Self {
+            name: "Green Bank".into(),
+            lat_deg: 38.4331,
+            lon_deg: -79.8398,
+            height_m: 824.0,
+            elevation_mask_deg: 0.0,
+            receiver: ReceiverConfig {
+                pattern: "builtin:dish-100m-standin".into(),
+                threshold_dbm: -160.0,
+                ..ReceiverConfig::default()
+            },
+        }
+    }
+}
+
+/// One launch date of the DTE geometry table and its entry epoch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DteCase {
+    /// Launch date, `YYYY-MM-DD`.
+    pub launch_date: String,
+    /// Entry epoch, UTC.
+    pub entry_utc: String,
+}
+
+/// DTE geometry table (paper Table 1 columns).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DteConfig {
+    /// Launch dates with their entry epochs.
+    pub cases: Vec<DteCase>,
+    /// "Earth set" elevation, deg (Table 1: time to 0° elevation).
+    pub set_elevation_deg: f64,
+    /// Longest search for Earth set after landing, h.
+    pub set_search_h: f64,
+    /// Sub-Mars point series step, s.
+    pub sub_mars_step_s: f64,
+}
+
+/// The paper's entry times (UTC) on 2018-11-26 for launches 2018-05-05 … 2018-06-08
+/// (arrival-fixed strategy; issue 8).
+fn paper_dte_cases() -> Vec<DteCase> {
+    let times: [(&str, &str); 35] = [
+        ("05-05", "19:39"),
+        ("05-06", "19:41"),
+        ("05-07", "19:43"),
+        ("05-08", "19:45"),
+        ("05-09", "19:46"),
+        ("05-10", "19:48"),
+        ("05-11", "19:49"),
+        ("05-12", "19:50"),
+        ("05-13", "19:52"),
+        ("05-14", "19:53"),
+        ("05-15", "19:54"),
+        ("05-16", "19:55"),
+        ("05-17", "19:56"),
+        ("05-18", "19:56"),
+        ("05-19", "19:57"),
+        ("05-20", "19:58"),
+        ("05-21", "19:58"),
+        ("05-22", "19:59"),
+        ("05-23", "19:59"),
+        ("05-24", "19:59"),
+        ("05-25", "20:00"),
+        ("05-26", "20:00"),
+        ("05-27", "20:00"),
+        ("05-28", "20:00"),
+        ("05-29", "20:00"),
+        ("05-30", "20:00"),
+        ("05-31", "20:00"),
+        ("06-01", "20:00"),
+        ("06-02", "20:00"),
+        ("06-03", "19:59"),
+        ("06-04", "19:59"),
+        ("06-05", "19:59"),
+        ("06-06", "19:58"),
+        ("06-07", "19:58"),
+        ("06-08", "19:57"),
+    ];
+    times
+        .iter()
+        .map(|(d, t)| DteCase {
+            launch_date: format!("2018-{d}"),
+            entry_utc: format!("2018-11-26T{t}:00 UTC"),
+        })
+        .collect()
+}
+
+impl Default for DteConfig {
+    fn default() -> Self {
+        Self {
+            cases: paper_dte_cases(),
+            set_elevation_deg: 0.0,
+            set_search_h: 12.0,
+            sub_mars_step_s: 60.0,
+        }
+    }
+}
+
+/// MRO phasing map (paper Fig. 6) and window.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PhasingConfig {
+    /// The orbiter phased (an `[[orbiter]]` name).
+    pub orbiter: String,
+    /// Lowest mean anomaly at entry of the map, deg.
+    pub mean_anomaly_min_deg: f64,
+    /// Highest, deg.
+    pub mean_anomaly_max_deg: f64,
+    /// Rows (mean anomalies).
+    pub rows: usize,
+    /// Columns (times from the timeline start to its end).
+    pub columns: usize,
+    /// Elevation mask after landing, deg.
+    pub elevation_mask_deg: f64,
+    /// The mask must hold from touchdown through touchdown + this, s.
+    pub elevation_through_s: f64,
+    /// WPA field of view at entry (antenna angle from the backshell apex), deg.
+    pub field_of_view_deg: f64,
+    /// Cone of the WPA panel-edge/mismatch lows, deg.
+    pub mismatch_cone_deg: f64,
+    /// Half-width in cone of the mismatch-null risk band, deg.
+    pub mismatch_half_width_deg: f64,
+    /// Orbiter timing commitment (±), s: the targeting margin inside the window edges.
+    pub timing_margin_s: f64,
+    /// Elevation band edges after landing, deg (classes between them).
+    pub elevation_bands_deg: Vec<f64>,
+}
+
+impl Default for PhasingConfig {
+    fn default() -> Self {
+        Self {
+            orbiter: "MRO".into(),
+            mean_anomaly_min_deg: 40.0,
+            mean_anomaly_max_deg: 100.0,
+            rows: 121,
+            columns: 151,
+            elevation_mask_deg: 10.0,
+            elevation_through_s: 60.0,
+            field_of_view_deg: 135.0,
+            mismatch_cone_deg: 45.0,
+            mismatch_half_width_deg: 10.0,
+            timing_margin_s: 30.0,
+            elevation_bands_deg: vec![0.0, 10.0, 20.0, 40.0],
+        }
+    }
+}
+
+/// MarCO B-plane target map (paper Fig. 7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MarcoMapConfig {
+    /// The flyby whose receiver, periapsis epoch and boresight rule the map uses.
+    pub flyby: String,
+    /// B·R range, km.
+    pub b_r_min_km: f64,
+    /// B·R max, km.
+    pub b_r_max_km: f64,
+    /// B·T range, km.
+    pub b_t_min_km: f64,
+    /// B·T max, km.
+    pub b_t_max_km: f64,
+    /// Grid points along each axis.
+    pub points: usize,
+    /// Transmit gain at a cone: this percentile over clock (the roll is unknown), %.
+    pub clock_percentile: f64,
+    /// Under the parachute: the worst gain within ± the wrist amplitude of the cone.
+    pub wrist_worst_case: bool,
+    /// Map evaluation step, s.
+    pub step_s: f64,
+}
+
+impl Default for MarcoMapConfig {
+    fn default() -> Self {
+        Self {
+            flyby: "MarCO-A".into(),
+            b_r_min_km: -20_000.0,
+            b_r_max_km: 20_000.0,
+            b_t_min_km: -20_000.0,
+            b_t_max_km: 20_000.0,
+            points: 41,
+            clock_percentile: 10.0,
+            wrist_worst_case: true,
+            step_s: 2.0,
+        }
+    }
+}
+
+/// Every input of `marsnet link design`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LinkScenario {
+    /// Epochs and landing site.
+    pub mission: MissionConfig,
+    /// Time grid.
+    pub timeline: TimelineConfig,
+    /// EDL trajectory and attitude model.
+    pub edl: EdlConfig,
+    /// Lander transmitter.
+    pub transmitter: TransmitterConfig,
+    /// Orbiters (TOML `[[orbiter]]`).
+    #[serde(rename = "orbiter")]
+    pub orbiters: Vec<OrbiterConfig>,
+    /// Flyby spacecraft (`[[flyby]]`).
+    #[serde(rename = "flyby")]
+    pub flybys: Vec<FlybyConfig>,
+    /// Earth stations (`[[station]]`).
+    #[serde(rename = "station")]
+    pub stations: Vec<StationConfig>,
+    /// DTE geometry table.
+    pub dte: DteConfig,
+    /// MRO phasing map.
+    pub phasing: PhasingConfig,
+    /// MarCO target map.
+    pub marco_map: MarcoMapConfig,
+}
+
+impl Default for LinkScenario {
+    fn default() -> Self {
+        let marco = FlybyConfig::default();
+        Self {
+            mission: MissionConfig::default(),
+            timeline: TimelineConfig::default(),
+            edl: EdlConfig::insight(),
+            transmitter: TransmitterConfig::default(),
+            orbiters: vec![OrbiterConfig::default()],
+            flybys: vec![
+                FlybyConfig {
+                    name: "MarCO-A".into(),
+                    b_r_km: -6000.0,
+                    b_t_km: 6000.0,
+                    ..marco.clone()
+                },
+                FlybyConfig {
+                    name: "MarCO-B".into(),
+                    b_r_km: 6000.0,
+                    b_t_km: 6000.0,
+                    ..marco
+                },
+            ],
+            stations: vec![
+                StationConfig::default(),
+                StationConfig {
+                    name: "Effelsberg".into(),
+                    lat_deg: 50.5248,
+                    lon_deg: 6.8836,
+                    height_m: 417.0,
+                    receiver: ReceiverConfig {
+                        pattern: "builtin:dish-100m-standin".into(),
+                        threshold_dbm: -150.0,
+                        ..ReceiverConfig::default()
+                    },
+                    ..StationConfig::default()
+                },
+            ],
+            dte: DteConfig::default(),
+            phasing: PhasingConfig::default(),
+            marco_map: MarcoMapConfig::default(),
+        }
+    }
+}
+
+impl LinkScenario {
+    /// Entry epoch, TDB seconds past J2000.
+    ///
+    /// # Errors
+    /// The epoch does not parse (message names the key).
+    pub fn entry_tdb_s(&self) -> Result<f64, String> {
+        utc_key("mission.entry_utc", &self.mission.entry_utc)
+    }
+
+    /// Launch epoch, TDB seconds past J2000.
+    ///
+    /// # Errors
+    /// The epoch does not parse.
+    pub fn launch_tdb_s(&self) -> Result<f64, String> {
+        utc_key("mission.launch_utc", &self.mission.launch_utc)
+    }
+
+    /// The link parameters of the lander → `receiver` link.
+    pub fn link_params(&self, receiver: &ReceiverConfig) -> LinkParams {
+        let t = &self.transmitter;
+        LinkParams {
+            frequency_hz: t.frequency_hz,
+            tx_power_dbm: t.tx_power_dbm,
+            tx_circuit_loss_db: t.tx_circuit_loss_db,
+            rx_circuit_loss_db: receiver.rx_circuit_loss_db,
+            polarization_loss_db: receiver.polarization_loss_db,
+            other_loss_db: receiver.other_loss_db,
+            threshold_dbm: receiver.threshold_dbm,
+            plasma: Some(t.plasma),
+        }
+    }
+
+    /// Asset names in report order: orbiters, flybys, stations.
+    pub fn asset_names(&self) -> Vec<String> {
+        self.orbiters
+            .iter()
+            .map(|o| o.name.clone())
+            .chain(self.flybys.iter().map(|f| f.name.clone()))
+            .chain(self.stations.iter().map(|s| s.name.clone()))
+            .collect()
+    }
+}
+
+fn utc_key(key: &str, value: &str) -> Result<f64, String> {
+    parse_utc(value)
+        .map(tdb_seconds_j2000)
+        .map_err(|e| format!("{key}: {e}"))
+}
+
+fn pattern_key(out: &mut Vec<Invalid>, key: &str, value: &str) {
+    if let Err(e) = load_pattern(value) {
+        out.push(Invalid::new(key, e));
+    }
+}
+
+fn receiver_checks(out: &mut Vec<Invalid>, prefix: &str, r: &ReceiverConfig) {
+    pattern_key(out, &format!("{prefix}.receiver.pattern"), &r.pattern);
+    for (k, v) in [
+        ("rx_circuit_loss_db", r.rx_circuit_loss_db),
+        ("polarization_loss_db", r.polarization_loss_db),
+        ("other_loss_db", r.other_loss_db),
+    ] {
+        check(
+            out,
+            &format!("{prefix}.receiver.{k}"),
+            v,
+            v >= 0.0,
+            "finite and >= 0 dB",
+        );
+    }
+    let t = r.threshold_dbm;
+    check(
+        out,
+        &format!("{prefix}.receiver.threshold_dbm"),
+        t,
+        true,
+        "finite",
+    );
+}
+
+impl Validate for LinkScenario {
+    fn validate(&self) -> Vec<Invalid> {
+        let mut out = Vec::new();
+        let m = &self.mission;
+        for (k, v) in [
+            ("mission.entry_utc", &m.entry_utc),
+            ("mission.launch_utc", &m.launch_utc),
+        ] {
+            if let Err(e) = utc_key(k, v) {
+                out.push(Invalid::new(k, e));
+            }
+        }
+        check(
+            &mut out,
+            "mission.site_lat_deg",
+            m.site_lat_deg,
+            m.site_lat_deg.abs() < 90.0,
+            "a latitude in (-90, 90) deg",
+        );
+        check(
+            &mut out,
+            "mission.site_lon_deg",
+            m.site_lon_deg,
+            true,
+            "finite",
+        );
+        let tl = &self.timeline;
+        check(
+            &mut out,
+            "timeline.start_s",
+            tl.start_s,
+            tl.start_s <= 0.0,
+            "finite and <= 0 (s since entry)",
+        );
+        check(
+            &mut out,
+            "timeline.after_touchdown_s",
+            tl.after_touchdown_s,
+            tl.after_touchdown_s >= 0.0,
+            "finite and >= 0",
+        );
+        check(
+            &mut out,
+            "timeline.step_s",
+            tl.step_s,
+            tl.step_s > 0.0 && tl.step_s <= 60.0,
+            "in (0, 60] s",
+        );
+        check(
+            &mut out,
+            "timeline.relay_start_s",
+            tl.relay_start_s,
+            tl.relay_start_s >= tl.start_s,
+            "finite and >= timeline.start_s",
+        );
+        if let Err(e) = self.edl.validate() {
+            let field = e.split([' ', '=']).next().unwrap_or("").to_string();
+            out.push(Invalid::new(format!("edl.{field}"), e));
+        }
+        let t = &self.transmitter;
+        check(
+            &mut out,
+            "transmitter.frequency_hz",
+            t.frequency_hz,
+            t.frequency_hz > 0.0,
+            "finite and > 0 Hz",
+        );
+        check(
+            &mut out,
+            "transmitter.tx_power_dbm",
+            t.tx_power_dbm,
+            true,
+            "finite",
+        );
+        check(
+            &mut out,
+            "transmitter.tx_circuit_loss_db",
+            t.tx_circuit_loss_db,
+            t.tx_circuit_loss_db >= 0.0,
+            "finite and >= 0 dB",
+        );
+        pattern_key(&mut out, "transmitter.wpa_pattern", &t.wpa_pattern);
+        pattern_key(&mut out, "transmitter.helix_pattern", &t.helix_pattern);
+        let p = &t.plasma;
+        check(
+            &mut out,
+            "transmitter.plasma.end_s",
+            p.end_s,
+            p.start_s.is_finite() && p.end_s >= p.start_s,
+            "finite and >= plasma.start_s",
+        );
+        check(
+            &mut out,
+            "transmitter.plasma.attenuation_db",
+            p.attenuation_db,
+            p.attenuation_db >= 0.0,
+            "finite and >= 0 dB",
+        );
+        let mut names = std::collections::BTreeSet::new();
+        for (i, o) in self.orbiters.iter().enumerate() {
+            let k = format!("orbiter[{i}]");
+            check(
+                &mut out,
+                &format!("{k}.periapsis_altitude_km"),
+                o.periapsis_altitude_km,
+                o.periapsis_altitude_km > 50.0,
+                "finite and > 50 km",
+            );
+            check(
+                &mut out,
+                &format!("{k}.apoapsis_altitude_km"),
+                o.apoapsis_altitude_km,
+                o.apoapsis_altitude_km >= o.periapsis_altitude_km,
+                "finite and >= periapsis_altitude_km",
+            );
+            check(
+                &mut out,
+                &format!("{k}.ltan_h"),
+                o.ltan_h,
+                (0.0..24.0).contains(&o.ltan_h),
+                "in [0, 24) h",
+            );
+            check(
+                &mut out,
+                &format!("{k}.argp_deg"),
+                o.argp_deg,
+                true,
+                "finite",
+            );
+            check(
+                &mut out,
+                &format!("{k}.mean_anomaly_at_entry_deg"),
+                o.mean_anomaly_at_entry_deg,
+                true,
+                "finite",
+            );
+            receiver_checks(&mut out, &k, &o.receiver);
+            if !names.insert(o.name.clone()) {
+                out.push(Invalid::new(
+                    format!("{k}.name"),
+                    "asset names must be unique",
+                ));
+            }
+        }
+        for (i, f) in self.flybys.iter().enumerate() {
+            let k = format!("flyby[{i}]");
+            check(
+                &mut out,
+                &format!("{k}.b_r_km"),
+                f.b_r_km,
+                f.b_r_km.hypot(f.b_t_km) > 0.0,
+                "finite, with |B| > 0",
+            );
+            check(&mut out, &format!("{k}.b_t_km"), f.b_t_km, true, "finite");
+            check(
+                &mut out,
+                &format!("{k}.periapsis_after_entry_s"),
+                f.periapsis_after_entry_s,
+                true,
+                "finite",
+            );
+            check(
+                &mut out,
+                &format!("{k}.boresight_reference_s"),
+                f.boresight_reference_s,
+                true,
+                "finite",
+            );
+            receiver_checks(&mut out, &k, &f.receiver);
+            if !names.insert(f.name.clone()) {
+                out.push(Invalid::new(
+                    format!("{k}.name"),
+                    "asset names must be unique",
+                ));
+            }
+        }
+        for (i, s) in self.stations.iter().enumerate() {
+            let k = format!("station[{i}]");
+            check(
+                &mut out,
+                &format!("{k}.lat_deg"),
+                s.lat_deg,
+                s.lat_deg.abs() <= 90.0,
+                "a latitude in [-90, 90] deg",
+            );
+            check(&mut out, &format!("{k}.lon_deg"), s.lon_deg, true, "finite");
+            check(
+                &mut out,
+                &format!("{k}.height_m"),
+                s.height_m,
+                true,
+                "finite",
+            );
+            check(
+                &mut out,
+                &format!("{k}.elevation_mask_deg"),
+                s.elevation_mask_deg,
+                s.elevation_mask_deg.abs() < 90.0,
+                "in (-90, 90) deg",
+            );
+            receiver_checks(&mut out, &k, &s.receiver);
+            if !names.insert(s.name.clone()) {
+                out.push(Invalid::new(
+                    format!("{k}.name"),
+                    "asset names must be unique",
+                ));
+            }
+        }
+        let d = &self.dte;
+        for (i, c) in d.cases.iter().enumerate() {
+            if let Err(e) = utc_key("entry_utc", &c.entry_utc) {
+                out.push(Invalid::new(format!("dte.cases[{i}].entry_utc"), e));
+            }
+        }
+        check(
+            &mut out,
+            "dte.set_elevation_deg",
+            d.set_elevation_deg,
+            d.set_elevation_deg.abs() < 90.0,
+            "in (-90, 90) deg",
+        );
+        check(
+            &mut out,
+            "dte.set_search_h",
+            d.set_search_h,
+            d.set_search_h > 0.0 && d.set_search_h <= 48.0,
+            "in (0, 48] h",
+        );
+        check(
+            &mut out,
+            "dte.sub_mars_step_s",
+            d.sub_mars_step_s,
+            d.sub_mars_step_s > 0.0,
+            "finite and > 0 s",
+        );
+        let p = &self.phasing;
+        if !self.orbiters.iter().any(|o| o.name == p.orbiter) {
+            out.push(Invalid::new(
+                "phasing.orbiter",
+                format!("must name an [[orbiter]] (got `{}`)", p.orbiter),
+            ));
+        }
+        check(
+            &mut out,
+            "phasing.mean_anomaly_max_deg",
+            p.mean_anomaly_max_deg,
+            p.mean_anomaly_min_deg.is_finite() && p.mean_anomaly_max_deg > p.mean_anomaly_min_deg,
+            "finite and > mean_anomaly_min_deg",
+        );
+        for (k, v) in [("phasing.rows", p.rows), ("phasing.columns", p.columns)] {
+            if !(2..=4000).contains(&v) {
+                out.push(Invalid::new(k, format!("must be in 2..=4000 (got {v})")));
+            }
+        }
+        check(
+            &mut out,
+            "phasing.elevation_through_s",
+            p.elevation_through_s,
+            p.elevation_through_s >= 0.0 && p.elevation_through_s <= tl.after_touchdown_s,
+            "finite, >= 0 and <= timeline.after_touchdown_s",
+        );
+        check(
+            &mut out,
+            "phasing.field_of_view_deg",
+            p.field_of_view_deg,
+            p.field_of_view_deg > 0.0 && p.field_of_view_deg <= 180.0,
+            "in (0, 180] deg",
+        );
+        check(
+            &mut out,
+            "phasing.mismatch_half_width_deg",
+            p.mismatch_half_width_deg,
+            p.mismatch_half_width_deg >= 0.0 && p.mismatch_cone_deg.is_finite(),
+            "finite and >= 0 (with a finite mismatch_cone_deg)",
+        );
+        check(
+            &mut out,
+            "phasing.timing_margin_s",
+            p.timing_margin_s,
+            p.timing_margin_s >= 0.0,
+            "finite and >= 0 s",
+        );
+        check(
+            &mut out,
+            "phasing.elevation_mask_deg",
+            p.elevation_mask_deg,
+            p.elevation_mask_deg.abs() < 90.0,
+            "in (-90, 90) deg",
+        );
+        if p.elevation_bands_deg.windows(2).any(|w| !(w[1] > w[0]))
+            || p.elevation_bands_deg.iter().any(|v| !v.is_finite())
+        {
+            out.push(Invalid::new(
+                "phasing.elevation_bands_deg",
+                "must be finite and strictly increasing",
+            ));
+        }
+        let mm = &self.marco_map;
+        if !self.flybys.iter().any(|f| f.name == mm.flyby) {
+            out.push(Invalid::new(
+                "marco_map.flyby",
+                format!("must name a [[flyby]] (got `{}`)", mm.flyby),
+            ));
+        }
+        check(
+            &mut out,
+            "marco_map.b_r_max_km",
+            mm.b_r_max_km,
+            mm.b_r_min_km.is_finite() && mm.b_r_max_km > mm.b_r_min_km,
+            "finite and > b_r_min_km",
+        );
+        check(
+            &mut out,
+            "marco_map.b_t_max_km",
+            mm.b_t_max_km,
+            mm.b_t_min_km.is_finite() && mm.b_t_max_km > mm.b_t_min_km,
+            "finite and > b_t_min_km",
+        );
+        if !(2..=1000).contains(&mm.points) {
+            out.push(Invalid::new(
+                "marco_map.points",
+                format!("must be in 2..=1000 (got {})", mm.points),
+            ));
+        }
+        check(
+            &mut out,
+            "marco_map.clock_percentile",
+            mm.clock_percentile,
+            (0.0..=100.0).contains(&mm.clock_percentile),
+            "in [0, 100] %",
+        );
+        check(
+            &mut out,
+            "marco_map.step_s",
+            mm.step_s,
+            mm.step_s > 0.0 && mm.step_s <= 60.0,
+            "in (0, 60] s",
+        );
+        out
+    }
+
+    fn resolve_paths(&mut self, base: &std::path::Path) {
+        let fix = |s: &mut String| {
+            if !s.starts_with("builtin:") && std::path::Path::new(s.as_str()).is_relative() {
+                *s = base.join(&*s).to_string_lossy().into_owned();
+            }
+        };
+        fix(&mut self.transmitter.wpa_pattern);
+        fix(&mut self.transmitter.helix_pattern);
+        for o in &mut self.orbiters {
+            fix(&mut o.receiver.pattern);
+        }
+        for f in &mut self.flybys {
+            fix(&mut f.receiver.pattern);
+        }
+        for s in &mut self.stations {
+            fix(&mut s.receiver.pattern);
+        }
+    }
+}
