@@ -15,6 +15,8 @@ code — to check:
   `target mc` equal to trials x probes (/target/landing_site) and trials (/target/trial);
 * `tcm design`: the /tcm/scene nominal and one marker per TCM with its epoch from summary.json;
 * `tcm mc`: /tcm/sample and every /tcm/bplane/<tcm> against samples.csv, exactly;
+* `link design`: /link/scene entities and every /link/<asset>/margin against links.csv,
+  exactly, and the link equation re-added from links.csv and config.toml;
 * every message decoded with its protobuf schema, log_time non-decreasing and equal to
   publish_time;
 * decoded values against summary.json and trials.csv (`target mc`): each trial's record and
@@ -94,6 +96,8 @@ def check_dir(d: Path) -> str:
         check_tcm_scene(path, summary, decoded)
     if summary["command"] == "tcm mc":
         check_tcm_mc(d, path, summary, decoded)
+    if summary["command"] == "link design":
+        check_link_design(d, path, summary, decoded)
     return f"{path}: ok ({stats.message_count} messages on {len(channels)} channels, CRCs valid)"
 
 
@@ -150,6 +154,54 @@ def check_tcm_mc(d: Path, path: Path, summary: dict, decoded: dict) -> None:
     mean = sum(totals) / len(totals)
     if not math.isclose(mean, res["total_dv_m_s"]["mean"], rel_tol=1e-12):
         fail(f"{path}: mean total dV {mean} vs summary {res['total_dv_m_s']['mean']}")
+
+
+def check_link_design(d: Path, path: Path, summary: dict, decoded: dict) -> None:
+    """/link/scene and every /link/<asset>/margin against links.csv, exactly; the link
+    equation re-added from links.csv and config.toml, with the free-space loss recomputed
+    here from range and frequency (20 log10(4 pi d f / c))."""
+    import tomllib
+    res = summary["results"]
+    cfg = tomllib.loads((d / "config.toml").read_text())
+    scene = decoded.get("/link/scene", [])
+    if len(scene) != 1:
+        fail(f"{path}: expected one /link/scene update, got {len(scene)}")
+    ids = {e.id for e in scene[0][1].entities}
+    for want in ["mars", "lander/track"] + [f"asset/{a['name']}" for a in res["assets"]]:
+        if want not in ids:
+            fail(f"{path}: /link/scene has no entity {want}")
+    rows = list(csv.DictReader(open(d / "links.csv")))
+    num = lambda s: float(s) if s != "" else float("nan")
+    t0 = min(float(r["t_since_entry_s"]) for r in rows)
+    receivers = {}
+    for kind in ["orbiter", "flyby", "station"]:
+        for a in cfg.get(kind, []):
+            receivers[a["name"]] = a["receiver"]
+    freq = cfg["transmitter"]["frequency_hz"]
+    for a in res["assets"]:
+        name = a["name"]
+        mine = [r for r in rows if r["asset"] == name]
+        msgs = decoded.get(f"/link/{name.replace(' ', '_')}/margin", [])
+        if len(msgs) != len(mine) or not mine:
+            fail(f"{path}: {len(msgs)} margin messages for {name}, links.csv has {len(mine)} rows")
+        rx = receivers[name]
+        for (t, m), row in zip(msgs, mine):
+            ts = float(row["t_since_entry_s"])
+            if m.t_since_entry_s != ts or t != round((ts - t0) * 1e9):
+                fail(f"{path}: {name} message at {t} ns out of step with links.csv t = {ts}")
+            for field, col in [("margin_db", "margin_db"), ("rx_dbm", "rx_dbm"), ("range_km", "range_km"),
+                               ("antenna_angle_deg", "antenna_angle_deg"), ("elevation_deg", "elevation_deg")]:
+                if not same(getattr(m, field), num(row[col])):
+                    fail(f"{path}: {name} t = {ts} {field} {getattr(m, field)!r} vs csv {row[col]!r}")
+            if m.occulted != (row["occulted"] == "true"):
+                fail(f"{path}: {name} t = {ts} occultation flag differs")
+            fsl = 20.0 * math.log10(4.0 * math.pi * float(row["range_km"]) * 1e3 * freq / 299_792_458.0)
+            if abs(fsl - float(row["free_space_loss_db"])) > 1e-9:
+                fail(f"{path}: {name} t = {ts} free-space loss {row['free_space_loss_db']} vs {fsl}")
+            total = (float(row["eirp_dbm"]) + float(row["g_rx_dbic"]) - rx["rx_circuit_loss_db"] - fsl
+                     - rx["polarization_loss_db"] - rx["other_loss_db"] - float(row["plasma_loss_db"]))
+            if abs(total - float(row["link_equation_rx_dbm"])) > 1e-9:
+                fail(f"{path}: {name} t = {ts} link equation {total} vs {row['link_equation_rx_dbm']}")
 
 
 def check_mc(d: Path, path: Path, summary: dict, decoded: dict) -> None:

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use marsnet_scenario::Override;
 
-/// Mars mission analysis: probe-network jettison targeting, TCM delivery analysis (EDL link to come).
+/// Mars mission analysis: probe-network jettison targeting, TCM delivery analysis, EDL relay links.
 #[derive(Debug, Parser)]
 #[command(name = "marsnet", version, about, long_about = None, propagate_version = true)]
 pub struct Cli {
@@ -32,6 +32,10 @@ pub enum Command {
     /// Trajectory-correction maneuvers and delivery accuracy of a Mars lander (Raofi, Phoenix).
     #[command(subcommand)]
     Tcm(TcmCommand),
+    /// EDL relay link margins to orbiters, flyby spacecraft and Earth radio telescopes
+    /// (Wallace et al., InSight 2018).
+    #[command(subcommand)]
+    Link(LinkCommand),
     /// Combine the output directories of the shards of one Monte Carlo run into the result of
     /// the unsharded run.
     Merge {
@@ -60,6 +64,37 @@ pub enum ScenariosAction {
         /// Scenario name (see `marsnet scenarios`).
         name: String,
     },
+}
+
+/// `marsnet link` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum LinkCommand {
+    /// Product 1 / Figs. 6-7, Tables 1-3 geometry: the nominal EDL with its events, the link to
+    /// every relay asset vs time and at the events, the direct-to-Earth geometry per launch
+    /// date, the sub-Mars point, the orbiter phasing map and window, the flyby target map.
+    Design(RunArgs),
+    /// Product 2 / Figs. 11-13, Table 3: Monte Carlo of the EDL (entry state and time,
+    /// atmosphere, aerodynamics, deploy trigger, roll, wrist motion, orbiter timing, flyby
+    /// targeting): percentile traces of the minimum received power per asset, the worst case
+    /// (1st percentile minus the beard) and the metric table.
+    Mc(LinkMcArgs),
+}
+
+/// `link mc` flags.
+#[derive(Debug, Args)]
+pub struct LinkMcArgs {
+    /// Scenario, overrides and output.
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Number of cases (same as --set mc.cases=N).
+    #[arg(long, value_name = "N")]
+    pub cases: Option<usize>,
+    /// Random seed (same as --set mc.seed=S).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Run only shard K of N (cases i with i mod N = K-1); combine shards with `marsnet merge`.
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub shard: Option<marsnet_stats::Shard>,
 }
 
 /// `marsnet target` subcommands.

@@ -3,6 +3,7 @@
 
 mod cli;
 mod exit;
+mod link;
 mod merge;
 mod plots;
 mod run;
@@ -43,6 +44,7 @@ fn run(cli: &Cli, ui: &ui::Ui) -> Result<(), Failure> {
     match &cli.command {
         Command::Target(cmd) => target::run(cmd, ui),
         Command::Tcm(cmd) => tcm::run(cmd, ui),
+        Command::Link(cmd) => link::run(cmd, ui),
         Command::Scenarios { action } => scenarios::run(action),
         Command::Merge { dirs, out, force } => merge::run(dirs, out, *force, ui),
     }

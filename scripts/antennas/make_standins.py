@@ -29,18 +29,22 @@ COMMAND = "python3 scripts/antennas/make_standins.py"
 WPA = dict(
     cone_step_deg=5.0,
     clock_step_deg=10.0,
-    # Broad main pattern B(cone) = peak - curvature * ((cone - peak_cone) / 60)^2 (dB).
+    # Broad main pattern B(cone) = peak - curvature * ((cone - peak_cone) / lobe_width)^2 (dB):
+    # wide enough to stay within ~8 dB of the peak out to the 135 deg field of view that
+    # Wallace et al. give ("can see everywhere except 'through' the heatshield").
     peak_dbic=3.0,
-    peak_cone_deg=55.0,
-    curvature_db=10.0,
+    peak_cone_deg=60.0,
+    curvature_db=9.0,
+    lobe_width_deg=80.0,
     # Chute-can (parachute canister) null on the backshell axis: Gaussian in cone, depth chosen
     # so that G(0) = chute_null_dbic.
     chute_null_dbic=-15.0,
     chute_sigma_deg=6.0,
-    # Heat-shield blockage: logistic blend to a floor, G -> heat_floor_dbic beyond ~130 deg.
+    # Heat-shield blockage: logistic blend to a floor, centred beyond the 135 deg field of view;
+    # G -> heat_floor_dbic beyond ~145 deg.
     heat_floor_dbic=-25.0,
-    heat_center_deg=125.0,
-    heat_width_deg=4.0,
+    heat_center_deg=140.0,
+    heat_width_deg=2.5,
     # Mild clock ripple ripple_db * cos(2 clock) * sin(cone).
     ripple_db=0.3,
     # Panel-edge lows near 45 deg cone: Gaussian in clock (FWHM ~15 deg) and cone.
@@ -53,7 +57,8 @@ WPA = dict(
 
 def wpa_gain(cone, clock, p=WPA):
     """G(cone, clock) in dBic of the WPA stand-in (arrays in degrees)."""
-    base = p["peak_dbic"] - p["curvature_db"] * ((cone - p["peak_cone_deg"]) / 60.0) ** 2
+    lobe = (cone - p["peak_cone_deg"]) / p["lobe_width_deg"]
+    base = p["peak_dbic"] - p["curvature_db"] * lobe**2
     # sin(cone) keeps the poles (cone 0 and 180) single-valued.
     ripple = p["ripple_db"] * np.cos(np.radians(2.0 * clock)) * np.sin(np.radians(cone))
     sigma_clock = p["edge_clock_fwhm_deg"] / (2.0 * np.sqrt(2.0 * np.log(2.0)))
@@ -68,7 +73,7 @@ def wpa_gain(cone, clock, p=WPA):
         d = (clock - centre + 180.0) % 360.0 - 180.0  # wrapped clock offset
         dips = dips + depth * cone_w * np.exp(-0.5 * (d / sigma_clock) ** 2)
     # Chute-can null depth so that the total at cone 0 is chute_null_dbic (ripple ~0 there).
-    base0 = p["peak_dbic"] - p["curvature_db"] * (p["peak_cone_deg"] / 60.0) ** 2
+    base0 = p["peak_dbic"] - p["curvature_db"] * (p["peak_cone_deg"] / p["lobe_width_deg"]) ** 2
     chute_depth = base0 - p["chute_null_dbic"]
     chute = chute_depth * np.exp(-0.5 * (cone / p["chute_sigma_deg"]) ** 2)
     upper = base + ripple - dips - chute
@@ -155,6 +160,7 @@ def main(out_dir):
         for j, k in enumerate(clocks)
     ]
     edges = ", ".join(f"clock {c:g} deg: {d:g} dB" for c, d in p["edges"])
+    null_from = p["heat_center_deg"] + 2.0 * p["heat_width_deg"]
     write(
         os.path.join(out_dir, "wpa_insight_standin.csv"),
         [
@@ -162,10 +168,12 @@ def main(out_dir):
             "Cone from the backshell axis (0 = parachute-can direction, 180 = through the heat shield);",
             "clock about that axis from the antenna-frame reference (arbitrary for this stand-in).",
             *stand_in_note("wpa_insight_standin.csv"),
-            f"Shape: broad lobe {p['peak_dbic']:g} dBic at cone {p['peak_cone_deg']:g} deg, chute-can null "
-            f"{p['chute_null_dbic']:g} dBic at cone 0,",
-            f"heat-shield floor {p['heat_floor_dbic']:g} dBic beyond ~135 deg, panel-edge lows at cone "
-            f"{p['edge_cone_deg']:g} deg ({edges}; 240 = mismatch null).",
+            f"Shape: broad lobe {p['peak_dbic']:g} - {p['curvature_db']:g} ((cone - {p['peak_cone_deg']:g}) / "
+            f"{p['lobe_width_deg']:g})^2 dBic, chute-can null {p['chute_null_dbic']:g} dBic at cone 0,",
+            f"heat-shield null: logistic blend centred at {p['heat_center_deg']:g} deg (width "
+            f"{p['heat_width_deg']:g} deg) to a {p['heat_floor_dbic']:g} dBic floor "
+            f"(<= {np.ceil(10.0 * g[cones >= null_from].max()) / 10.0:.1f} dBic from {null_from:g} deg on),",
+            f"panel-edge lows at cone {p['edge_cone_deg']:g} deg ({edges}; 240 = mismatch null).",
             f"Grid: cone 0..180 every {p['cone_step_deg']:g} deg x clock 0..350 every {p['clock_step_deg']:g} deg.",
         ],
         "cone_deg,clock_deg,gain_dbic",

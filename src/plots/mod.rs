@@ -1,6 +1,8 @@
 //! Figures of each run, drawn with `marsnet_output::plot` into `plots/` of the output
 //! directory (SVG and PNG): [`target`] (Albert & Schaub), [`tcm`] (Raofi).
 
+pub mod link;
+pub mod link_mc;
 pub mod target;
 pub mod tcm;
 

@@ -18,8 +18,8 @@ use crate::edl::{
 use crate::marco_map::{MarcoMap, marco_map};
 use crate::phasing::{PhasingMap, phasing_map};
 use crate::relay::{
-    Epoch, LanderApproach, LinkSample, RelayAsset, RelayError, Transmitter, build_assets, evaluate,
-    lander_approach,
+    AssetPoint, Epoch, LanderApproach, LinkSample, RelayAsset, RelayError, Transmitter,
+    build_assets, evaluate, lander_approach,
 };
 use crate::scenario::LinkScenario;
 use crate::track::{LanderState, LanderTrack};
@@ -58,10 +58,27 @@ pub const EVENT_KEYS: [&str; 5] = [
 pub struct AssetResult {
     /// The asset.
     pub asset: RelayAsset,
+    /// The asset side on the timeline grid.
+    pub points: Vec<AssetPoint>,
     /// The link on the timeline grid.
     pub series: Vec<LinkSample>,
     /// The link at [`EVENT_KEYS`] times.
     pub at_events: Vec<LinkSample>,
+}
+
+/// Sensitivity of one asset's link to the uncontrolled roll (the lander's attitude about −v_rel
+/// before lander separation), nominal trajectory.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RollSweep {
+    /// Asset.
+    pub asset: String,
+    /// Roll angles, deg.
+    pub roll_deg: Vec<f64>,
+    /// Per roll: minimum margin from parachute deploy to lander separation, dB (None: no line
+    /// of sight at some time).
+    pub min_margin_under_chute_db: Vec<Option<f64>>,
+    /// Per roll: minimum margin over the relay window outside the plasma window, dB.
+    pub min_margin_relay_db: Vec<Option<f64>>,
 }
 
 /// Everything `link design` computes.
@@ -93,6 +110,8 @@ pub struct LinkDesign {
     pub phasing: PhasingMap,
     /// Flyby target map.
     pub marco: MarcoMap,
+    /// Roll sensitivity of the Mars assets (every 10° of roll).
+    pub roll_sweep: Vec<RollSweep>,
 }
 
 /// The planetary ephemeris of a run: VSOP87A tabulated hourly over the entry epochs ± 1 day.
@@ -228,16 +247,19 @@ pub fn run_with(
     let results: Vec<AssetResult> = assets
         .into_par_iter()
         .map(|asset| -> Result<AssetResult, RelayError> {
+            let points = asset.points(ep, &times)?;
             let series = lander
                 .iter()
-                .map(|l| Ok(evaluate(&asset, &tx, l, &asset.point_at(ep, l.t_s)?)))
-                .collect::<Result<Vec<_>, RelayError>>()?;
+                .zip(&points)
+                .map(|(l, p)| evaluate(&asset, &tx, l, p))
+                .collect();
             let at_events = event_states
                 .iter()
                 .map(|l| Ok(evaluate(&asset, &tx, l, &asset.point_at(ep, l.t_s)?)))
                 .collect::<Result<Vec<_>, RelayError>>()?;
             Ok(AssetResult {
                 asset,
+                points,
                 series,
                 at_events,
             })
@@ -295,7 +317,9 @@ pub fn run_with(
         &approach,
         &sc.transmitter.plasma,
     )?;
+    let roll_sweep = roll_sweep(sc, &track, &results, &tx)?;
     Ok(LinkDesign {
+        roll_sweep,
         entry_tdb_s: entry,
         lambert_vinf_icrf_m_s: lambert_vinf(sc, entry),
         track,
@@ -310,4 +334,72 @@ pub fn run_with(
         phasing,
         marco,
     })
+}
+
+/// Minimum margin of `samples` over `[t0, t1]` outside the plasma window; None if occulted.
+fn window_min(
+    samples: &[LinkSample],
+    t0: f64,
+    t1: f64,
+    plasma: &marsnet_linkbudget::budget::PlasmaWindow,
+) -> Option<f64> {
+    let mut worst = f64::INFINITY;
+    for s in samples.iter().filter(|s| s.t_s >= t0 && s.t_s <= t1) {
+        if plasma.attenuation_db > 0.0 && (plasma.start_s..=plasma.end_s).contains(&s.t_s) {
+            continue;
+        }
+        worst = worst.min(s.margin_db()?);
+    }
+    Some(worst)
+}
+
+/// The roll sweep (every 10°) for the Mars assets, on the timeline grid.
+fn roll_sweep(
+    sc: &LinkScenario,
+    track: &LanderTrack,
+    results: &[AssetResult],
+    tx: &Transmitter,
+) -> Result<Vec<RollSweep>, DesignError> {
+    let ev = track.edl.events;
+    let end = ev.touchdown_s + sc.timeline.after_touchdown_s;
+    let rolls: Vec<f64> = (0..36).map(|k| 10.0 * k as f64).collect();
+    let per_roll: Vec<Vec<LanderState>> = rolls
+        .par_iter()
+        .map(|&r| {
+            let mut t = track.clone();
+            t.edl.config.attitude.roll_deg = r;
+            t.states(
+                &results
+                    .first()
+                    .map_or(Vec::new(), |a| a.series.iter().map(|s| s.t_s).collect()),
+            )
+        })
+        .collect::<Result<_, _>>()?;
+    let plasma = &sc.transmitter.plasma;
+    Ok(results
+        .iter()
+        .filter(|a| a.asset.kind != crate::relay::AssetKind::Station)
+        .map(|a| {
+            let (chute, relay): (Vec<_>, Vec<_>) = per_roll
+                .iter()
+                .map(|states| {
+                    let samples: Vec<LinkSample> = states
+                        .iter()
+                        .zip(&a.points)
+                        .map(|(l, p)| evaluate(&a.asset, tx, l, p))
+                        .collect();
+                    (
+                        window_min(&samples, ev.parachute_s, ev.lander_separation_s, plasma),
+                        window_min(&samples, sc.timeline.relay_start_s, end, plasma),
+                    )
+                })
+                .unzip();
+            RollSweep {
+                asset: a.asset.name.clone(),
+                roll_deg: rolls.clone(),
+                min_margin_under_chute_db: chute,
+                min_margin_relay_db: relay,
+            }
+        })
+        .collect())
 }

@@ -22,7 +22,9 @@
 pub mod design;
 pub mod dte;
 pub mod edl;
+pub mod foxglove_log;
 pub mod marco_map;
+pub mod mc;
 pub mod phasing;
 pub mod relay;
 pub mod scenario;

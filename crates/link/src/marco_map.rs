@@ -302,7 +302,8 @@ mod tests {
     /// The conservative WPA gain at the mismatch cone (45°) is the 10 % clock value: with the
     /// stand-in's three lows (0°, 120°, 240°, FWHM 15°) about 10 % of the clock circle is
     /// within ~±6° of a low, so the 10 % value lies between the deepest null (−12.4 dBic) and
-    /// the unperturbed +2.93 dBic (truth: the pattern's own samples, sorted by hand here).
+    /// the unperturbed +2.90 dBic (configs/antennas/README.md; truth: the pattern's own
+    /// samples, sorted by hand here).
     #[test]
     fn percentile_between_null_and_lobe() {
         let t = tx();
@@ -315,7 +316,7 @@ mod tests {
             s[36]
         );
         assert!((v - s[36]).abs() < 1e-9);
-        assert!(v > -12.5 && v < 2.93);
+        assert!(v > -12.5 && v < 2.9);
     }
 
     /// The wrist table is the running minimum over ±A (truth: brute force over the table).

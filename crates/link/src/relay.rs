@@ -112,6 +112,8 @@ pub enum AssetKind {
 }
 
 /// Where an asset is.
+// A handful of assets per run: the size difference of the variants does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum AssetGeometry {
     /// An orbiter.
@@ -578,4 +580,140 @@ pub fn build_assets(
         out.push(RelayAsset::station(sc, s)?);
     }
     Ok(out)
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::edl::{EdlConfig, fly_edl, nominal_atmosphere};
+    use marsnet_linkbudget::pattern::GainPattern;
+
+    fn flat(g: f64) -> GainPattern {
+        GainPattern::axisymmetric(vec![0.0, 180.0], vec![g, g]).unwrap()
+    }
+
+    fn asset() -> RelayAsset {
+        RelayAsset {
+            name: "test".into(),
+            kind: AssetKind::Orbiter,
+            params: LinkParams {
+                plasma: None,
+                ..LinkParams::default()
+            },
+            rx_pattern: flat(5.0),
+            geometry: AssetGeometry::Station {
+                station: EarthStation::green_bank(),
+                mask_deg: 0.0,
+            },
+        }
+    }
+
+    /// Hand-computed link: lander on the equator (helix up, +7 dBic everywhere in this test's
+    /// flat pattern), asset 1000 km straight up, nadir boresight (+5 dBic). Truth, by hand:
+    /// P_rx = 40 + 7 − 1.5 + 5 − 1.0 − 144.523657 (FSL at 401.6 MHz, 1000 km) − 0.5 − 1.0
+    /// = −96.523657 dBm; margin 28.476343 dB; elevation 90°, tx and rx cone 0°.
+    /// The same asset on the far side of Mars is occulted, elevation −90°.
+    #[test]
+    fn hand_computed_overhead_and_occulted() {
+        let tx = Transmitter {
+            wpa: flat(3.0),
+            helix: flat(7.0),
+        };
+        let a = asset();
+        let r = MARS_EQUATORIAL_RADIUS_M;
+        let lander = LanderState {
+            t_s: 500.0,
+            r_fixed_m: Vector3::new(r, 0.0, 0.0),
+            antenna: Antenna::LanderHelix,
+            boresight: Vector3::x(),
+            clock_ref: Vector3::z(),
+        };
+        let up = AssetPoint {
+            t_s: 500.0,
+            r_fixed_m: Vector3::new(r + 1.0e6, 0.0, 0.0),
+            rx_boresight: -Vector3::x(),
+            station_elevation_deg: f64::NAN,
+            below_mask: false,
+        };
+        let s = evaluate(&a, &tx, &lander, &up);
+        println!(
+            "overhead: rx expected -96.523657 got {:.6}, margin expected 28.476343 got {:.6}",
+            s.terms.rx_dbm, s.terms.margin_db
+        );
+        assert!((s.terms.rx_dbm + 96.523657).abs() < 1e-5);
+        assert!((s.terms.margin_db - 28.476343).abs() < 1e-5);
+        assert!(!s.occulted);
+        assert!((s.elevation_deg - 90.0).abs() < 1e-9);
+        assert!(s.tx_cone_deg.abs() < 1e-9 && s.rx_cone_deg.abs() < 1e-9);
+        let far = AssetPoint {
+            r_fixed_m: Vector3::new(-(r + 1.0e6), 0.0, 0.0),
+            ..up
+        };
+        let s2 = evaluate(&a, &tx, &lander, &far);
+        assert!(s2.occulted && s2.rx_dbm().is_none());
+        assert!((s2.elevation_deg + 90.0).abs() < 1e-9);
+        // Mars below the station's mask blocks the link too.
+        let masked = AssetPoint {
+            below_mask: true,
+            ..up
+        };
+        assert!(evaluate(&a, &tx, &lander, &masked).occulted);
+    }
+
+    /// A lander standing 2.6 km below the reference spheroid still sees its zenith (the
+    /// occulting spheroid passes through it) but not an asset below its horizon.
+    #[test]
+    fn lander_below_reference_surface_sees_the_sky() {
+        let tx = Transmitter {
+            wpa: flat(3.0),
+            helix: flat(7.0),
+        };
+        let r = MARS_EQUATORIAL_RADIUS_M - 2600.0;
+        let lander = LanderState {
+            t_s: 500.0,
+            r_fixed_m: Vector3::new(r, 0.0, 0.0),
+            antenna: Antenna::LanderHelix,
+            boresight: Vector3::x(),
+            clock_ref: Vector3::z(),
+        };
+        let mk = |p: Vector3<f64>| AssetPoint {
+            t_s: 500.0,
+            r_fixed_m: p,
+            rx_boresight: -p.normalize(),
+            station_elevation_deg: f64::NAN,
+            below_mask: false,
+        };
+        let a = asset();
+        assert!(!evaluate(&a, &tx, &lander, &mk(Vector3::new(r + 5e5, 0.0, 0.0))).occulted);
+        // 5° below the horizon, 3000 km away: occulted.
+        let d = Vector3::new(-(5f64.to_radians().sin()), 5f64.to_radians().cos(), 0.0) * 3.0e6;
+        let s = evaluate(&a, &tx, &lander, &mk(lander.r_fixed_m + d));
+        assert!(s.occulted, "elevation {}", s.elevation_deg);
+    }
+
+    /// The flyby built from the lander's own approach conic (v∞, B·R, B·T, periapsis epoch)
+    /// passes through the lander's entry state (truth: the same two-body conic).
+    #[test]
+    fn flyby_of_lander_approach_reproduces_entry_state() {
+        let table = nominal_atmosphere().unwrap();
+        let track = LanderTrack::new(fly_edl(&EdlConfig::insight(), &table).unwrap());
+        let entry_tdb = 596_533_000.0;
+        let ap = lander_approach(&track, entry_tdb).unwrap();
+        let f = Flyby {
+            vinf_icrf_m_s: ap.vinf_icrf_m_s,
+            b_r_m: ap.b_r_m,
+            b_t_m: ap.b_t_m,
+            periapsis_tdb_s: ap.periapsis_tdb_s,
+            mu_m3_s2: track.edl.config.body.mu_m3_s2,
+        };
+        let x = f.state_icrf(entry_tdb).unwrap();
+        let body = &track.edl.config.body;
+        let xi = track.edl.config.entry.inertial_state(body);
+        let m = icrf_to_body_fixed(entry_tdb).transpose();
+        let dr = (x.fixed_rows::<3>(0) - m * xi.fixed_rows::<3>(0)).norm();
+        let dv = (x.fixed_rows::<3>(3) - m * xi.fixed_rows::<3>(3)).norm();
+        println!("flyby vs lander entry state: |dr| {dr:.3e} m, |dv| {dv:.3e} m/s (expected 0)");
+        assert!(dr < 1.0 && dv < 1e-3);
+    }
 }

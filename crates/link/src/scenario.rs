@@ -209,7 +209,7 @@ impl Default for OrbiterConfig {
             argp_deg: 270.0,
             ltan_h: 15.0,
             ltan_is_mean_solar_time: true,
-            mean_anomaly_at_entry_deg: 70.0,
+            mean_anomaly_at_entry_deg: 69.4,
             receiver: ReceiverConfig::default(),
         }
     }
@@ -240,7 +240,7 @@ impl Default for FlybyConfig {
             name: "MarCO".into(),
             b_r_km: 0.0,
             b_t_km: 8000.0,
-            periapsis_after_entry_s: 600.0,
+            periapsis_after_entry_s: 450.0,
             boresight_reference_s: 200.0,
             receiver: ReceiverConfig {
                 pattern: "builtin:marco-uhf-standin".into(),
@@ -278,7 +278,7 @@ impl Default for StationConfig {
             elevation_mask_deg: 0.0,
             receiver: ReceiverConfig {
                 pattern: "builtin:dish-100m-standin".into(),
-                threshold_dbm: -160.0,
+                threshold_dbm: -170.0,
                 ..ReceiverConfig::default()
             },
         }
@@ -458,6 +458,95 @@ impl Default for MarcoMapConfig {
     }
 }
 
+/// Which atmosphere dispersion the Monte Carlo uses (the models of 10-target.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AtmosphereDispersion {
+    /// The nominal table for every case.
+    None,
+    /// One Mars-GRAM Monte Carlo profile per case, uniformly from the pooled ensembles.
+    Ensemble,
+    /// Karhunen–Loève synthesis with standard-normal coefficients.
+    Kl,
+}
+
+/// `link mc`: dispersions (each with its distribution in the key name) and the trace set-up.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct McConfig {
+    /// Number of cases (paper: 900).
+    pub cases: usize,
+    /// Seed: case i draws from streams derived from (seed, i).
+    pub seed: u64,
+    /// "Minimum received power in the previous window_s seconds" at each trace time, s.
+    pub window_s: f64,
+    /// Beard subtracted from the 1st percentile while the WPA is active, dB (paper 5.3).
+    pub beard_wpa_db: f64,
+    /// Beard while the helix is active, dB (paper 3.7).
+    pub beard_helix_db: f64,
+    /// Atmosphere model: "none", "ensemble" or "kl".
+    pub atmosphere: AtmosphereDispersion,
+    /// Embedded Mars-GRAM perturbation ensembles pooled for "ensemble".
+    pub ensembles: Vec<String>,
+    /// Embedded KL model for "kl".
+    pub kl_model: String,
+    /// Entry flight-path angle, 3σ (normal), deg (InSight requirement ±0.21°).
+    pub entry_fpa_3sigma_deg: f64,
+    /// Entry heading (azimuth), 3σ (normal), deg (stand-in).
+    pub entry_heading_3sigma_deg: f64,
+    /// Entry speed, 3σ (normal), m/s (stand-in).
+    pub entry_speed_3sigma_m_s: f64,
+    /// Entry time, 3σ (normal), s (stand-in): shifts the assets' epochs against the EDL.
+    pub entry_time_3sigma_s: f64,
+    /// Hypersonic C_D (β), uniform ± this fraction (stand-in).
+    pub aeroshell_cd_uniform_fraction: f64,
+    /// Parachute C_D, uniform ± this fraction (stand-in).
+    pub parachute_cd_uniform_fraction: f64,
+    /// Deploy trigger threshold (Mach, speed or dynamic pressure), 3σ (normal) as a fraction
+    /// of the nominal threshold (stand-in).
+    pub trigger_3sigma_fraction: f64,
+    /// Roll angle uniform over [0, 360) deg (uncontrolled); false: the scenario's roll.
+    pub roll_uniform: bool,
+    /// Wrist amplitude uniform over [0, this], deg (paper: up to 11°).
+    pub wrist_amplitude_max_deg: f64,
+    /// Wrist phase uniform over [0, 360) deg; false: the scenario's phase.
+    pub wrist_phase_uniform: bool,
+    /// Orbiter along-track timing, 3σ (normal), s (MRO's commitment ±30 s).
+    pub orbiter_timing_3sigma_s: f64,
+    /// Flyby B·R and B·T, each 3σ (normal), km (stand-in).
+    pub flyby_b_3sigma_km: f64,
+    /// Flyby periapsis time, 3σ (normal), s (stand-in).
+    pub flyby_time_3sigma_s: f64,
+}
+
+impl Default for McConfig {
+    fn default() -> Self {
+        Self {
+            cases: 900,
+            seed: 2018,
+            window_s: 10.0,
+            beard_wpa_db: 5.3,
+            beard_helix_db: 3.7,
+            atmosphere: AtmosphereDispersion::Ensemble,
+            ensembles: vec!["marsgram2010-mc200-lat00n".into()],
+            kl_model: "marsgram2010-mc200-kl".into(),
+            entry_fpa_3sigma_deg: 0.21,
+            entry_heading_3sigma_deg: 0.15,
+            entry_speed_3sigma_m_s: 3.0,
+            entry_time_3sigma_s: 3.0,
+            aeroshell_cd_uniform_fraction: 0.05,
+            parachute_cd_uniform_fraction: 0.10,
+            trigger_3sigma_fraction: 0.03,
+            roll_uniform: true,
+            wrist_amplitude_max_deg: 11.0,
+            wrist_phase_uniform: true,
+            orbiter_timing_3sigma_s: 30.0,
+            flyby_b_3sigma_km: 100.0,
+            flyby_time_3sigma_s: 10.0,
+        }
+    }
+}
+
 /// Every input of `marsnet link design`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -485,6 +574,8 @@ pub struct LinkScenario {
     pub phasing: PhasingConfig,
     /// MarCO target map.
     pub marco_map: MarcoMapConfig,
+    /// `link mc`.
+    pub mc: McConfig,
 }
 
 impl Default for LinkScenario {
@@ -499,14 +590,14 @@ impl Default for LinkScenario {
             flybys: vec![
                 FlybyConfig {
                     name: "MarCO-A".into(),
-                    b_r_km: -6000.0,
-                    b_t_km: 6000.0,
+                    b_r_km: -3000.0,
+                    b_t_km: 9000.0,
                     ..marco.clone()
                 },
                 FlybyConfig {
                     name: "MarCO-B".into(),
-                    b_r_km: 6000.0,
-                    b_t_km: 6000.0,
+                    b_r_km: 3000.0,
+                    b_t_km: 9000.0,
                     ..marco
                 },
             ],
@@ -519,7 +610,7 @@ impl Default for LinkScenario {
                     height_m: 417.0,
                     receiver: ReceiverConfig {
                         pattern: "builtin:dish-100m-standin".into(),
-                        threshold_dbm: -150.0,
+                        threshold_dbm: -160.0,
                         ..ReceiverConfig::default()
                     },
                     ..StationConfig::default()
@@ -528,6 +619,7 @@ impl Default for LinkScenario {
             dte: DteConfig::default(),
             phasing: PhasingConfig::default(),
             marco_map: MarcoMapConfig::default(),
+            mc: McConfig::default(),
         }
     }
 }
@@ -901,7 +993,7 @@ impl Validate for LinkScenario {
             p.elevation_mask_deg.abs() < 90.0,
             "in (-90, 90) deg",
         );
-        if p.elevation_bands_deg.windows(2).any(|w| !(w[1] > w[0]))
+        if p.elevation_bands_deg.windows(2).any(|w| w[1] <= w[0])
             || p.elevation_bands_deg.iter().any(|v| !v.is_finite())
         {
             out.push(Invalid::new(
@@ -950,6 +1042,65 @@ impl Validate for LinkScenario {
             mm.step_s > 0.0 && mm.step_s <= 60.0,
             "in (0, 60] s",
         );
+        let mc = &self.mc;
+        if mc.cases == 0 || mc.cases > 1_000_000 {
+            out.push(Invalid::new(
+                "mc.cases",
+                format!("must be in 1..=1000000 (got {})", mc.cases),
+            ));
+        }
+        check(
+            &mut out,
+            "mc.window_s",
+            mc.window_s,
+            mc.window_s >= tl.step_s,
+            "finite and >= timeline.step_s",
+        );
+        for (k, v) in [
+            ("mc.beard_wpa_db", mc.beard_wpa_db),
+            ("mc.beard_helix_db", mc.beard_helix_db),
+            ("mc.entry_fpa_3sigma_deg", mc.entry_fpa_3sigma_deg),
+            ("mc.entry_heading_3sigma_deg", mc.entry_heading_3sigma_deg),
+            ("mc.entry_speed_3sigma_m_s", mc.entry_speed_3sigma_m_s),
+            ("mc.entry_time_3sigma_s", mc.entry_time_3sigma_s),
+            ("mc.wrist_amplitude_max_deg", mc.wrist_amplitude_max_deg),
+            ("mc.orbiter_timing_3sigma_s", mc.orbiter_timing_3sigma_s),
+            ("mc.flyby_b_3sigma_km", mc.flyby_b_3sigma_km),
+            ("mc.flyby_time_3sigma_s", mc.flyby_time_3sigma_s),
+        ] {
+            check(&mut out, k, v, v >= 0.0, "finite and >= 0");
+        }
+        for (k, v) in [
+            (
+                "mc.aeroshell_cd_uniform_fraction",
+                mc.aeroshell_cd_uniform_fraction,
+            ),
+            (
+                "mc.parachute_cd_uniform_fraction",
+                mc.parachute_cd_uniform_fraction,
+            ),
+            ("mc.trigger_3sigma_fraction", mc.trigger_3sigma_fraction),
+        ] {
+            check(&mut out, k, v, (0.0..0.5).contains(&v), "in [0, 0.5)");
+        }
+        if mc.atmosphere == AtmosphereDispersion::Ensemble {
+            if mc.ensembles.is_empty() {
+                out.push(Invalid::new(
+                    "mc.ensembles",
+                    "must name at least one ensemble",
+                ));
+            }
+            for (i, e) in mc.ensembles.iter().enumerate() {
+                if let Err(err) = marsnet_atmosphere::PerturbationEnsemble::embedded(e) {
+                    out.push(Invalid::new(format!("mc.ensembles[{i}]"), err.to_string()));
+                }
+            }
+        }
+        if mc.atmosphere == AtmosphereDispersion::Kl
+            && let Err(err) = marsnet_atmosphere::KlModel::embedded(&mc.kl_model)
+        {
+            out.push(Invalid::new("mc.kl_model", err.to_string()));
+        }
         out
     }
 
@@ -969,6 +1120,50 @@ impl Validate for LinkScenario {
         }
         for s in &mut self.stations {
             fix(&mut s.receiver.pattern);
+        }
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    /// The embedded `insight-2018` file spells out the defaults (truth: `Default`).
+    #[test]
+    fn embedded_insight_equals_default() {
+        let text = include_str!("../../../configs/scenarios/insight-2018.toml");
+        let sc: LinkScenario = toml::from_str(text).unwrap();
+        assert_eq!(sc, LinkScenario::default());
+        assert!(sc.validate().is_empty(), "{:?}", sc.validate());
+    }
+
+    /// Every builtin pattern loads; an unknown one lists the known names.
+    #[test]
+    fn builtin_patterns() {
+        for (n, _) in BUILTIN_PATTERNS {
+            load_pattern(&format!("builtin:{n}")).unwrap();
+        }
+        let e = load_pattern("builtin:nope").unwrap_err();
+        assert!(e.contains("wpa-insight-standin"), "{e}");
+    }
+
+    /// Bad values name their keys.
+    #[test]
+    fn invalid_values_are_located() {
+        let mut sc = LinkScenario::default();
+        sc.timeline.step_s = 0.0;
+        sc.orbiters[0].ltan_h = 25.0;
+        sc.phasing.orbiter = "ODY".into();
+        sc.flybys[1].receiver.pattern = "builtin:x".into();
+        let keys: Vec<String> = sc.validate().into_iter().map(|i| i.key).collect();
+        for k in [
+            "timeline.step_s",
+            "orbiter[0].ltan_h",
+            "phasing.orbiter",
+            "flyby[1].receiver.pattern",
+        ] {
+            assert!(keys.iter().any(|x| x == k), "{k} not in {keys:?}");
         }
     }
 }

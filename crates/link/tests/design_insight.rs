@@ -1,140 +1,145 @@
-//! `link design` on the default InSight scenario: event values and qualitative findings.
+//! `link design` on the embedded InSight scenario: the qualitative findings of Wallace et al.
+//! with the stand-ins (30-link.md "Acceptance"), consistency checks against independent
+//! formulas, and determinism across thread counts.
 #![allow(clippy::unwrap_used, missing_docs)]
 
-use marsnet_link::design::{EVENT_KEYS, run};
+use marsnet_link::design::{EVENT_KEYS, LinkDesign, run};
+use marsnet_link::relay::AssetGeometry;
 use marsnet_link::scenario::LinkScenario;
 
-#[test]
-fn insight_default_prints() {
-    let sc = LinkScenario::default();
-    let t0 = std::time::Instant::now();
-    let d = run(&sc).unwrap();
-    println!("design in {:.2} s", t0.elapsed().as_secs_f64());
-    println!("events {:?}", d.track.edl.events);
-    println!("site {:?}", d.site_solution);
-    println!(
-        "approach {:?} |vinf| {:.1}",
-        d.approach,
-        d.approach.vinf_icrf_m_s.norm()
-    );
-    if let Some(l) = d.lambert_vinf_icrf_m_s {
-        println!(
-            "lambert vinf {:.1} m/s, angle to lander {:.2} deg",
-            l.norm(),
-            l.angle(&d.approach.vinf_icrf_m_s).to_degrees()
-        );
-    }
-    for a in &d.assets {
-        println!("--- {}", a.asset.name);
-        for (k, s) in EVENT_KEYS.iter().zip(&a.at_events) {
-            println!(
-                "  {k:18} rx {:?} margin {:?} range {:.0} km cone {:.1} clock {:.1} rxcone {:.1} el {:.1} stel {:.1} occ {}",
-                s.rx_dbm().map(|v| (v * 10.0).round() / 10.0),
-                s.margin_db().map(|v| (v * 10.0).round() / 10.0),
-                s.range_m() / 1e3,
-                s.tx_cone_deg,
-                s.tx_clock_deg,
-                s.rx_cone_deg,
-                s.elevation_deg,
-                s.station_elevation_deg,
-                s.occulted
-            );
-        }
-        let vis: Vec<_> = a.series.iter().filter(|s| !s.occulted).collect();
-        let minm = a
-            .series
-            .iter()
-            .filter(|s| s.t_s >= -120.0 && !(48.0..=100.0).contains(&s.t_s))
-            .filter_map(|s| s.margin_db())
-            .fold(f64::INFINITY, f64::min);
-        println!(
-            "  visible {} of {}, min margin in relay window (no plasma) {:.1}",
-            vis.len(),
-            a.series.len(),
-            minm
-        );
-    }
-    for r in d.dte.iter().take(3).chain(d.dte.iter().rev().take(1)) {
-        println!("{r:?}");
-    }
-    println!(
-        "sub-Mars first {:?} last {:?}",
-        d.sub_mars.first(),
-        d.sub_mars.last()
-    );
-    println!("phasing window {:?}", d.phasing.window);
-    println!(
-        "marco best {:?} lander B {:?}",
-        d.marco.best, d.marco.lander_b_km
-    );
-    let n_none = d.marco.min_margin_db.iter().filter(|v| v.is_none()).count();
-    println!(
-        "marco map: {} nodes, {} occulted",
-        d.marco.min_margin_db.len(),
-        n_none
-    );
+fn design() -> LinkDesign {
+    run(&LinkScenario::default()).unwrap()
 }
 
+fn asset<'a>(d: &'a LinkDesign, name: &str) -> &'a marsnet_link::design::AssetResult {
+    d.assets.iter().find(|a| a.asset.name == name).unwrap()
+}
+
+/// Qualitative reproduction (stand-ins): MRO above its threshold over the 8 kb/s window except
+/// at the start (coming out of the field of view) and in the plasma window; Effelsberg below
+/// its threshold at every event; Green Bank above at entry and after landing; the MarCOs above
+/// at every event; an MRO phasing window exists and its width is of the paper's order
+/// (13–14 deg in the paper, different MRO elements here); the DTE table's late launches come
+/// close to the 10 deg mask (the paper waived it for May 23 – June 4).
 #[test]
-fn diag_mro_track() {
-    use marsnet_dynamics::ephemeris::{Body, Ephemeris};
-    use marsnet_dynamics::mars_orientation::icrf_to_body_fixed;
-    use marsnet_link::design::{ephemeris, nominal_track};
-    use marsnet_link::relay::{Epoch, RelayAsset};
+fn qualitative_findings() {
+    let d = design();
     let sc = LinkScenario::default();
-    let (eph, entry) = ephemeris(&sc).unwrap();
-    let (track, _) = nominal_track(&sc).unwrap();
-    let ep = Epoch {
-        eph: &eph,
-        entry_tdb_s: entry,
+    let plasma = sc.transmitter.plasma;
+    let mro = asset(&d, "MRO");
+    let below: Vec<f64> = mro
+        .series
+        .iter()
+        .filter(|s| s.t_s >= sc.timeline.relay_start_s)
+        .filter(|s| !(plasma.start_s..=plasma.end_s).contains(&s.t_s))
+        .filter(|s| s.margin_db().is_none_or(|m| m < 0.0))
+        .map(|s| s.t_s)
+        .collect();
+    println!("MRO below threshold outside plasma at t = {below:?}");
+    assert!(below.iter().all(|&t| t < -100.0), "MRO below at {below:?}");
+    for (k, s) in EVENT_KEYS.iter().zip(&asset(&d, "Effelsberg").at_events) {
+        println!("Effelsberg {k}: margin {:?}", s.margin_db());
+        assert!(s.margin_db().unwrap() < 0.0);
+    }
+    let gb = asset(&d, "Green Bank");
+    for i in [0, 3, 4] {
+        println!(
+            "Green Bank {}: margin {:?}",
+            EVENT_KEYS[i],
+            gb.at_events[i].margin_db()
+        );
+        assert!(gb.at_events[i].margin_db().unwrap() > 0.0);
+    }
+    for m in ["MarCO-A", "MarCO-B"] {
+        for (k, s) in EVENT_KEYS.iter().zip(&asset(&d, m).at_events) {
+            assert!(s.margin_db().unwrap() > 0.0, "{m} {k}: {:?}", s.margin_db());
+        }
+    }
+    let w = d.phasing.window.unwrap();
+    println!(
+        "MRO window {:.2}..{:.2} deg ({:.2} wide)",
+        w.min_deg, w.max_deg, w.width_deg
+    );
+    assert!(w.width_deg > 5.0 && w.width_deg < 20.0);
+    let late = d
+        .dte
+        .iter()
+        .map(|r| r.earth_elevation_landing_deg)
+        .fold(f64::INFINITY, f64::min);
+    println!("lowest Earth elevation at landing over the launch period: {late:.2} deg");
+    assert!(late > 5.0 && late < 12.0);
+}
+
+/// The targeting margin is the ±30 s timing commitment as mean anomaly: 360° · 30 s / P with
+/// P = 2π √(a³/μ) (truth: Kepler's third law; J2 changes the mean motion by ~0.1 %). The
+/// paper: "the 30 seconds was equivalent to 1.6 deg".
+#[test]
+fn timing_margin_is_thirty_seconds_of_mean_anomaly() {
+    let d = design();
+    let AssetGeometry::Orbiter(o) = &asset(&d, "MRO").asset.geometry else {
+        panic!("MRO is an orbiter")
     };
-    let a = RelayAsset::orbiter(&sc, &sc.orbiters[0], ep).unwrap();
-    let td = track.touchdown_s();
-    let sun = -eph.position_icrf(Body::Mars, entry + td).unwrap();
-    let sun_f = icrf_to_body_fixed(entry + td) * sun;
-    let sun_lon = sun_f.y.atan2(sun_f.x).to_degrees();
-    let site_lon = sc.mission.site_lon_deg;
-    println!(
-        "EOT {:.3} deg",
-        marsnet_linkbudget::assets::orbiter::mars_equation_of_time_deg(entry)
-    );
-    println!(
-        "subsolar lon {sun_lon:.2}, site lon {site_lon:.2}, LTST at site {:.2} h",
-        12.0 + (site_lon - sun_lon) / 15.0
-    );
-    for k in 0..30 {
-        let t = -420.0 + 40.0 * k as f64;
-        let p = a.point_at(ep, t).unwrap().r_fixed_m;
-        let lat = (p.z / p.norm()).asin().to_degrees();
-        let lon = p.y.atan2(p.x).to_degrees();
-        let l = track.state_at(t).unwrap().r_fixed_m;
-        println!(
-            "t {t:6.0}  MRO lat {lat:7.2} lon {lon:7.2} | lander lat {:6.2} lon {:7.2}",
-            (l.z / l.norm()).asin().to_degrees(),
-            l.y.atan2(l.x).to_degrees()
-        );
-    }
+    let a = o.elements().a_m;
+    let p = std::f64::consts::TAU * (a.powi(3) / 42_828.37e9).sqrt();
+    let expected = 360.0 * 30.0 / p;
+    let got = d.phasing.window.unwrap().margin_deg;
+    println!("margin: expected {expected:.4} deg (Kepler), got {got:.4} deg");
+    assert!((got - expected).abs() / expected < 3e-3);
 }
 
+/// At the window edges the guideline flips (truth: the guideline evaluated directly on the
+/// phasing map's rows): rows inside [min, max] meet it, rows outside the widest run do not.
 #[test]
-fn diag_series() {
-    let mut sc = LinkScenario::default();
-    sc.orbiters[0].mean_anomaly_at_entry_deg = std::env::var("M")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(69.4);
-    let d = run(&sc).unwrap();
-    for a in &d.assets {
-        println!("--- {}", a.asset.name);
-        let mut line = String::new();
-        for s in a.series.iter().step_by(20) {
-            line.push_str(&format!(
-                "{:.0}:{}/{:.0} ",
-                s.t_s,
-                s.margin_db().map_or("occ".into(), |m| format!("{m:.1}")),
-                s.tx_cone_deg
-            ));
+fn window_edges_bracket_the_acceptable_rows() {
+    let d = design();
+    let w = d.phasing.window.unwrap();
+    for (m, ok) in d.phasing.mean_anomaly_deg.iter().zip(&d.phasing.row_ok) {
+        if *m > w.min_deg + 1e-6 && *m < w.max_deg - 1e-6 {
+            assert!(*ok, "row {m} inside the window fails");
         }
-        println!("{line}");
+    }
+    let step = d.phasing.mean_anomaly_deg[1] - d.phasing.mean_anomaly_deg[0];
+    let inside = d.phasing.row_ok.iter().filter(|v| **v).count() as f64 * step;
+    assert!((inside - w.width_deg).abs() <= 2.0 * step);
+}
+
+/// The map has the required size and the design meets its time budget.
+#[test]
+fn map_sizes_and_time() {
+    let t = std::time::Instant::now();
+    let d = design();
+    let s = t.elapsed().as_secs_f64();
+    println!("link design: {s:.2} s (budget 10 s)");
+    assert!(d.phasing.mean_anomaly_deg.len() >= 120 && d.phasing.times_s.len() >= 150);
+    assert!(d.marco.b_r_km.len() >= 40 && d.marco.b_t_km.len() >= 40);
+    assert_eq!(d.marco.best.len(), 2);
+    assert!(s < 10.0);
+}
+
+/// Same results with 1 and 2 threads (maps and series bit for bit).
+#[test]
+fn identical_for_any_thread_count() {
+    let sc = LinkScenario::default();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let a = one.install(|| run(&sc).unwrap());
+    let b = two.install(|| run(&sc).unwrap());
+    assert_eq!(a.phasing, b.phasing);
+    assert_eq!(a.marco, b.marco);
+    assert_eq!(a.roll_sweep, b.roll_sweep);
+    // Debug strings compare NaN fields (no station elevation for Mars assets) bit for bit.
+    for (x, y) in a.assets.iter().zip(&b.assets) {
+        let same = format!("{:?}", x.series) == format!("{:?}", y.series);
+        assert!(
+            same,
+            "{} series differ between 1 and 2 threads",
+            x.asset.name
+        );
     }
 }

@@ -1092,16 +1092,40 @@ mod tests {
         println!("{what}: expected {bound}, got {got:.3} dBic");
     }
 
+    /// The features listed for `wpa_insight_standin.csv` in configs/antennas/README.md. The
+    /// field of view follows Wallace et al.: the WPA "has much higher gains up to a field of view
+    /// of 135 degrees relative to the point of the backshell" and "can see everywhere except
+    /// 'through' the heatshield".
     #[test]
     fn shipped_wpa_standin_has_the_documented_features() {
         let p = shipped("wpa_insight_standin.csv");
         assert!(!p.is_axisymmetric());
         assert_eq!(p.cone_deg().len(), 37, "cone 0..180 every 5 deg");
         assert_eq!(p.clock_deg().len(), 36, "clock 0..350 every 10 deg");
+        // Every 5 deg in clock: nodes and the midpoints between them.
+        let clocks = || (0..72).map(|k| 5.0 * f64::from(k));
+        let min_over_clock = |c: f64| {
+            clocks()
+                .map(|k| p.gain_dbic(c, k))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let max_over_clock = |c: f64| {
+            clocks()
+                .map(|k| p.gain_dbic(c, k))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        // Node peak +3.26 dBic at 60 deg cone.
         let peak = p.max_gain_dbic();
-        show("peak", "in [2.5, 3.5]", peak);
-        assert!((2.5..=3.5).contains(&peak));
-        // Peak of the clock-averaged gain lies at 40..70 deg cone.
+        show("peak", "in [3.0, 3.5]", peak);
+        assert!((3.0..=3.5).contains(&peak));
+        let at_60 = max_over_clock(60.0);
+        show(
+            "max G(60, any clock)",
+            &format!("the peak {peak:.3}"),
+            at_60,
+        );
+        assert!((at_60 - peak).abs() <= 1e-9);
+        // Clock-averaged peak at 70 deg cone.
         let mean = |c: f64| {
             (0..36)
                 .map(|k| p.gain_dbic(c, 10.0 * f64::from(k)))
@@ -1112,39 +1136,80 @@ mod tests {
             .map(|i| 5.0 * f64::from(i))
             .max_by(|a, b| mean(*a).total_cmp(&mean(*b)))
             .unwrap_or(f64::NAN);
-        println!("clock-averaged peak cone: expected in [40, 70], got {best}");
-        assert!((40.0..=70.0).contains(&best));
-        for clock in [0.0, 90.0, 180.0, 270.0] {
-            let g = p.gain_dbic(150.0, clock);
-            show(&format!("heat-shield null G(150, {clock})"), "< -15", g);
-            assert!(g < -15.0);
-            let g = p.gain_dbic(170.0, clock);
-            show(&format!("heat-shield null G(170, {clock})"), "<= -20", g);
-            assert!(g <= -20.0);
+        println!("clock-averaged peak cone: expected in [55, 75] (documented 70), got {best}");
+        assert!((55.0..=75.0).contains(&best));
+        // Chute-can null: G(0) = -15.0 dBic at every clock, back to about -3.8 dBic by 10 deg.
+        for clock in clocks() {
             let g = p.gain_dbic(0.0, clock);
-            show(&format!("chute-can null G(0, {clock})"), "< -10", g);
-            assert!(g < -10.0);
+            assert!(
+                (g + 15.0).abs() <= 0.05,
+                "chute-can null G(0, {clock}) = {g:.3}"
+            );
         }
-        // Heat-shield null: <= -20 dBic everywhere beyond 135 deg cone.
-        let worst = (27..=36)
-            .flat_map(|i| (0..72).map(move |k| (5.0 * f64::from(i), 5.0 * f64::from(k))))
-            .map(|(c, k)| p.gain_dbic(c, k))
-            .fold(f64::NEG_INFINITY, f64::max);
-        show("max G(cone >= 135, any clock)", "<= -20", worst);
-        assert!(worst <= -20.0);
-        let reference = p.gain_dbic(45.0, 180.0);
-        let mismatch = p.gain_dbic(45.0, 240.0);
-        show("G(45, 180)", "reference", reference);
         show(
-            "mismatch null G(45, 240)",
-            &format!("<= {:.3}", reference - 8.0),
-            mismatch,
+            "chute-can null G(0, any clock)",
+            "-15.0",
+            min_over_clock(0.0),
         );
-        assert!(mismatch <= reference - 8.0);
-        for edge in [0.0, 120.0] {
+        let (lo, hi) = (min_over_clock(10.0), max_over_clock(10.0));
+        println!("G(10, any clock): expected in [-4.3, -3.3], got {lo:.3} .. {hi:.3} dBic");
+        assert!(lo >= -4.3 && hi <= -3.3);
+        // Field of view (the paper's 135 deg): from 70 to 130 deg cone G >= -4.5 dBic at every
+        // clock, within 8 dB of the peak; G(135) >= -7.5 dBic at every clock.
+        let fov_worst = (14..=26)
+            .map(|i| min_over_clock(5.0 * f64::from(i)))
+            .fold(f64::INFINITY, f64::min);
+        show("min G(70..130, any clock)", ">= -4.5", fov_worst);
+        assert!(fov_worst >= -4.5);
+        println!(
+            "peak - min G(70..130): expected <= 8 dB, got {:.3} dB",
+            peak - fov_worst
+        );
+        assert!(peak - fov_worst <= 8.0);
+        for cone in [130.0, 135.0] {
+            let bound = if cone == 130.0 { -4.5 } else { -7.5 };
+            let g = min_over_clock(cone);
+            show(
+                &format!("min G({cone}, any clock)"),
+                &format!(">= {bound}"),
+                g,
+            );
+            assert!(g >= bound);
+        }
+        // Heat-shield null beyond the field of view: G(140) about -15.5 dBic, <= -22.8 dBic
+        // everywhere at cone >= 145 and <= -24.6 dBic at cone >= 150 (-25 dBic floor).
+        let (lo, hi) = (min_over_clock(140.0), max_over_clock(140.0));
+        println!("G(140, any clock): expected in [-16.0, -15.0], got {lo:.3} .. {hi:.3} dBic");
+        assert!(lo >= -16.0 && hi <= -15.0);
+        let worst_from = |first: i32| {
+            (first..=36)
+                .map(|i| max_over_clock(5.0 * f64::from(i)))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let worst = worst_from(29);
+        show("max G(cone >= 145, any clock)", "<= -22.8", worst);
+        assert!(worst <= -22.8);
+        let worst = worst_from(30);
+        show("max G(cone >= 150, any clock)", "<= -24.6", worst);
+        assert!(worst <= -24.6);
+        let floor = p.gain_dbic(180.0, 0.0);
+        show("floor G(180)", "-25", floor);
+        assert!((floor + 25.0).abs() <= 1e-9);
+        // Panel-edge lows at 45 deg cone, relative to clock 180 (+2.90 dBic): 4.0 dB at clock
+        // 0, 5.3 dB at clock 120 and the mismatch null at clock 240, -12.4 dBic (15.3 dB below).
+        let reference = p.gain_dbic(45.0, 180.0);
+        show("G(45, 180)", "in [2.8, 3.0]", reference);
+        assert!((2.8..=3.0).contains(&reference));
+        let mismatch = p.gain_dbic(45.0, 240.0);
+        show("mismatch null G(45, 240)", "in [-12.5, -12.3]", mismatch);
+        assert!((-12.5..=-12.3).contains(&mismatch));
+        let depth = reference - mismatch;
+        println!("mismatch null depth: expected in [15.2, 15.4] dB, got {depth:.3} dB");
+        assert!((15.2..=15.4).contains(&depth));
+        for (edge, want) in [(0.0, 4.0), (120.0, 5.3)] {
             let dip = reference - p.gain_dbic(45.0, edge);
-            println!("panel-edge dip at clock {edge}: expected 3..6 dB, got {dip:.3} dB");
-            assert!((3.0..=6.0).contains(&dip));
+            println!("panel-edge dip at clock {edge}: expected {want} +- 0.1 dB, got {dip:.3} dB");
+            assert!((dip - want).abs() <= 0.1);
         }
         // The lows are narrow in clock (~15 deg FWHM): 20 deg away the gain is back within
         // 1 dB of the reference.

@@ -54,6 +54,12 @@ const SCENARIOS: &[EmbeddedScenario] = &[
         default: false,
         text: include_str!("../../../configs/scenarios/phoenix-close.toml"),
     },
+    EmbeddedScenario {
+        name: "insight-2018",
+        command: "link",
+        default: true,
+        text: include_str!("../../../configs/scenarios/insight-2018.toml"),
+    },
 ];
 
 /// All embedded scenarios.

@@ -1,0 +1,56 @@
+//! `link` hot paths (30-link.md "Performance"): the whole `link design` on `insight-2018`
+//! (target ≤ 10 s with a ≥ 120 × 150 phasing map and a ≥ 40 × 40 flyby map), the two maps
+//! alone, and one lander → asset link evaluation.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use marsnet_link::design::{self, ephemeris, nominal_track};
+use marsnet_link::marco_map::marco_map;
+use marsnet_link::phasing::phasing_map;
+use marsnet_link::relay::{Epoch, Transmitter, build_assets, evaluate, lander_approach};
+use marsnet_link::scenario::LinkScenario;
+use std::hint::black_box;
+
+fn benches(c: &mut Criterion) {
+    let sc = LinkScenario::default();
+    c.bench_function("link_design_insight_2018", |b| {
+        b.iter(|| design::run(black_box(&sc)).expect("design"))
+    });
+    let (eph, entry) = ephemeris(&sc).expect("ephemeris");
+    let ep = Epoch {
+        eph: &eph,
+        entry_tdb_s: entry,
+    };
+    let (track, _) = nominal_track(&sc).expect("track");
+    let approach = lander_approach(&track, entry).expect("approach");
+    let tx = Transmitter::from_scenario(&sc).expect("patterns");
+    let assets = build_assets(&sc, ep, &track, &approach.vinf_icrf_m_s).expect("assets");
+    c.bench_function("link_phasing_map_121x151", |b| {
+        b.iter(|| {
+            phasing_map(&sc.phasing, &assets[0], &tx, ep, &track, -420.0, 300.0).expect("map")
+        })
+    });
+    c.bench_function("link_marco_map_41x41", |b| {
+        b.iter(|| {
+            marco_map(
+                &sc.marco_map,
+                &sc.flybys[0],
+                &assets[1],
+                &tx,
+                ep,
+                &track,
+                &sc.timeline,
+                &approach,
+                &sc.transmitter.plasma,
+            )
+            .expect("map")
+        })
+    });
+    let l = track.state_at(250.0).expect("state");
+    let p = assets[0].point_at(ep, 250.0).expect("point");
+    c.bench_function("link_evaluate_one", |b| {
+        b.iter(|| evaluate(&assets[0], &tx, black_box(&l), black_box(&p)))
+    });
+}
+
+criterion_group!(link, benches);
+criterion_main!(link);

@@ -1,0 +1,64 @@
+//! `marsnet link mc`: the EDL Monte Carlo of the relay link margins (30-link.md product 2;
+//! Wallace et al., "Monte Carlo validation", Figs. 11–13, Table 3).
+//!
+//! * [`draws`] — the random inputs of a case, one stream per source from (seed, case).
+//! * [`case`] — one case: dispersed EDL, attitude and assets; trailing-minimum received power
+//!   on the common grid; the link at the case's own events; minimum elevations.
+//! * [`traces`] — trailing minimum and percentile traces (1st, 50th, 99th, worst = 1st −
+//!   beard).
+//! * [`results`] — event-time percentiles and the Table 3 metric table.
+//! * [`record`] — cases.csv and case_traces.f32 (shards merge exactly).
+//!
+//! Cases run on [`marsnet_stats::run_trials`]: any thread count and any sharding give the same
+//! per-case results, and the aggregates are computed from the cases ordered by index.
+
+pub mod case;
+pub mod draws;
+pub mod record;
+pub mod results;
+pub mod traces;
+
+use marsnet_stats::{ProgressOptions, run_trials};
+
+use crate::design::LinkDesign;
+use crate::relay::{Epoch, RelayError};
+use crate::scenario::LinkScenario;
+use case::{CaseError, CaseResult, McSetup};
+use results::McResults;
+
+/// Failure of `link mc`.
+#[derive(Debug, thiserror::Error)]
+pub enum McError {
+    /// Set-up.
+    #[error("Monte Carlo set-up")]
+    Setup(#[from] RelayError),
+    /// A case.
+    #[error(transparent)]
+    Case(#[from] CaseError),
+}
+
+/// Run the cases `cases` (indices) of the scenario around the nominal `design`.
+///
+/// # Errors
+/// [`McError`] (the failing case with the lowest index).
+pub fn run_cases(
+    sc: &LinkScenario,
+    design: &LinkDesign,
+    ep: Epoch<'_>,
+    cases: &[u64],
+    progress: &ProgressOptions,
+) -> Result<Vec<CaseResult>, McError> {
+    let setup = McSetup::new(sc, design, ep)?;
+    Ok(run_trials(cases, progress, |c| setup.run_case(c))?)
+}
+
+/// The results of ordered cases.
+pub fn results_of(sc: &LinkScenario, design: &LinkDesign, cases: &[CaseResult]) -> McResults {
+    let names: Vec<String> = design.assets.iter().map(|a| a.asset.name.clone()).collect();
+    let thr: Vec<f64> = design
+        .assets
+        .iter()
+        .map(|a| a.asset.params.threshold_dbm)
+        .collect();
+    results::results(sc, &names, &thr, &design.times_s, cases)
+}
