@@ -15,6 +15,7 @@ code — to check:
   `target mc` equal to trials x probes (/target/landing_site) and trials (/target/trial);
 * `tcm design`: the /tcm/scene nominal and one marker per TCM with its epoch from summary.json;
 * `tcm mc`: /tcm/sample and every /tcm/bplane/<tcm> against samples.csv, exactly;
+* `link mc`: /link/case vs cases.csv, traces vs traces.csv, Table 3 link metrics vs numpy;
 * `link design`: /link/scene entities and every /link/<asset>/margin against links.csv,
   exactly, and the link equation re-added from links.csv and config.toml;
 * every message decoded with its protobuf schema, log_time non-decreasing and equal to
@@ -98,6 +99,8 @@ def check_dir(d: Path) -> str:
         check_tcm_mc(d, path, summary, decoded)
     if summary["command"] == "link design":
         check_link_design(d, path, summary, decoded)
+    if summary["command"] == "link mc":
+        check_link_mc(d, path, summary, decoded)
     return f"{path}: ok ({stats.message_count} messages on {len(channels)} channels, CRCs valid)"
 
 
@@ -202,6 +205,48 @@ def check_link_design(d: Path, path: Path, summary: dict, decoded: dict) -> None
                      - rx["polarization_loss_db"] - rx["other_loss_db"] - float(row["plasma_loss_db"]))
             if abs(total - float(row["link_equation_rx_dbm"])) > 1e-9:
                 fail(f"{path}: {name} t = {ts} link equation {total} vs {row['link_equation_rx_dbm']}")
+
+
+def check_link_mc(d: Path, path: Path, summary: dict, decoded: dict) -> None:
+    """/link/case against cases.csv and /link/<asset>/trace against traces.csv, exactly; the
+    Table 3 link metrics recomputed here from cases.csv (numpy's default "linear" percentile =
+    Hyndman & Fan type 7) with the beards and thresholds of summary.json."""
+    import numpy as np
+    res = summary["results"]
+    rows = list(csv.DictReader(open(d / "cases.csv")))
+    num = lambda s: float(s) if s != "" else float("nan")
+    if len(rows) != res["cases"]:
+        fail(f"{d}/cases.csv has {len(rows)} rows, summary says {res['cases']}")
+    recs = decoded.get("/link/case", [])
+    if len(recs) != len(rows):
+        fail(f"{path}: {len(recs)} /link/case messages for {len(rows)} cases")
+    for (_, m), row in zip(recs, rows):
+        if m.case != int(row["case"]) or m.parachute_s != float(row["parachute_s"]) \
+                or m.touchdown_s != float(row["touchdown_s"]):
+            fail(f"{path}: /link/case {m.case} differs from cases.csv")
+    traces = list(csv.DictReader(open(d / "traces.csv")))
+    for asset in res["thresholds_dbm"]:
+        mine = [r for r in traces if r["asset"] == asset]
+        msgs = decoded.get(f"/link/{asset.replace(' ', '_')}/trace", [])
+        if len(msgs) != len(mine) or not mine:
+            fail(f"{path}: {len(msgs)} trace messages for {asset}, traces.csv has {len(mine)}")
+        for (_, m), row in zip(msgs, mine):
+            for f in ["p1_dbm", "p50_dbm", "p99_dbm", "worst_dbm"]:
+                if not same(getattr(m, f), num(row[f])):
+                    fail(f"{path}: {asset} t = {row['t_since_entry_s']} {f} differs from traces.csv")
+    slug = lambda n: "".join(c.lower() for c in n if c.isascii() and c.isalnum())
+    beard = res["beard_db"]
+    events = ["entry", "parachute", "lander_separation", "td_plus_1min", "td_plus_5min"]
+    for asset, thr in res["thresholds_dbm"].items():
+        for k, e in enumerate(events):
+            vals = [num(r[f"{slug(asset)}_rx_{e}_dbm"]) for r in rows]
+            vals = [-300.0 if math.isnan(v) else v for v in vals]
+            p1 = float(np.percentile(vals, 1.0))
+            b = beard["wpa"] if k < 2 else beard["helix"]
+            want = p1 - b - thr
+            got = next(x["value"] for x in res["metrics"] if x["asset"] == asset and x["metric"] == f"link_at_{e}_db")
+            if got is None or abs(got - want) > 1e-9:
+                fail(f"{path}: {asset} link_at_{e}_db {got} vs numpy {want}")
 
 
 def check_mc(d: Path, path: Path, summary: dict, decoded: dict) -> None:

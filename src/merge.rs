@@ -63,8 +63,9 @@ pub fn run(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<(), Fai
     match command.as_str() {
         "target mc" => merge_target(&shards, out, force, ui, started),
         "tcm mc" => merge_tcm(&shards, out, force, ui, started),
+        "link mc" => merge_link(&shards, out, force, ui, started),
         _ => Err(Failure::Input(anyhow!(
-            "merging `{command}` runs is not supported (only `target mc` and `tcm mc`)"
+            "merging `{command}` runs is not supported (only `target mc`, `tcm mc` and `link mc`)"
         ))),
     }
 }
@@ -199,6 +200,86 @@ fn merge_tcm(
     crate::tcm::write_mc_outputs(&out_dir, log, &results, &records, &text)?;
     print!("{text}");
     finish(out_dir, shards, &config, &results, started, ui)
+}
+
+/// `link mc`: the nominal design is recomputed from the shards' (identical) config.toml; the
+/// cases come from each shard's cases.csv and case_traces.f32.
+fn merge_link(
+    shards: &[ShardDir],
+    out: &Path,
+    force: bool,
+    ui: &Ui,
+    started: Instant,
+) -> Result<(), Failure> {
+    use marsnet_link::scenario::LinkScenario;
+    let config = shard_config(shards)?;
+    let source = marsnet_scenario::Source::from_path(&shards[0].dir.join("config.toml"))
+        .map_err(|e| Failure::Input(e.into()))?;
+    let sc: LinkScenario = marsnet_scenario::load::<LinkScenario>(&source, &[])
+        .map_err(|e| Failure::Input(e.into()))?
+        .scenario;
+    let (eph, entry) =
+        marsnet_link::design::ephemeris(&sc).map_err(|e| Failure::Input(e.into()))?;
+    let d = marsnet_link::design::run_with(&sc, &eph, entry)
+        .map_err(|e| Failure::Analysis(e.into()))?;
+    let names: Vec<String> = d.assets.iter().map(|a| a.asset.name.clone()).collect();
+    let mut records = Vec::new();
+    for s in shards {
+        let csv_path = s.dir.join("cases.csv");
+        let bin_path = s.dir.join("case_traces.f32");
+        let csv_text = std::fs::read_to_string(&csv_path)
+            .with_context(|| format!("cannot read `{}`", csv_path.display()))
+            .map_err(Failure::Input)?;
+        let bin = std::fs::read(&bin_path)
+            .with_context(|| format!("cannot read `{}`", bin_path.display()))
+            .map_err(Failure::Input)?;
+        let recs = marsnet_link::mc::record::read(
+            &csv_text,
+            &bin,
+            &names,
+            sc.orbiters.len(),
+            sc.flybys.len(),
+            &s.dir.display().to_string(),
+        )
+        .map_err(|e| Failure::Input(anyhow!(e)))?;
+        if let Some(r) = recs.iter().find(|r| r.case % s.count != s.index - 1) {
+            return Err(Failure::Input(anyhow!(
+                "`{}` holds case {} which does not belong to shard {}/{}",
+                s.dir.display(),
+                r.case,
+                s.index,
+                s.count
+            )));
+        }
+        records.extend(recs);
+    }
+    records.sort_by_key(|r| r.case);
+    let unique = records.windows(2).all(|w| w[0].case != w[1].case);
+    if !unique || records.len() != sc.mc.cases {
+        return Err(Failure::Input(anyhow!(
+            "the shards hold {} cases{}, the run has {}",
+            records.len(),
+            if unique { "" } else { " with duplicates" },
+            sc.mc.cases
+        )));
+    }
+    let results = marsnet_link::mc::results_of(&sc, &d, &records);
+    let value = crate::link::mc_summary(&sc, &results)?;
+    let out_dir = OutputDir::create(out, force).map_err(|e| Failure::Input(e.into()))?;
+    let seed = shards[0].summary["seed"].as_u64();
+    let meta = marsnet_output::RunMetadata {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        command: "link mc".into(),
+        seed,
+        argv: std::env::args().collect(),
+        config_sha256: sha256_hex(&config),
+    };
+    let log = marsnet_output::McapLog::create(&out_dir.path().join("run.mcap"), &meta, &config)
+        .map_err(anyhow::Error::from)?;
+    let report = crate::link::mc_text(&results);
+    crate::link::write_mc_outputs(&out_dir, log, &sc, &d, &results, &records, &report)?;
+    print!("{report}");
+    finish(out_dir, shards, &config, &value, started, ui)
 }
 
 fn merge_target(

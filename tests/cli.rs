@@ -709,3 +709,135 @@ fn cli_tcm_mc_three_shards_merged_equal_the_unsharded_run_for_1_and_2_threads() 
     assert!(r["nnip_total"].is_f64());
     println!("{}", text(&whole.stdout));
 }
+
+#[test]
+fn cli_link_design_writes_the_summary_contract() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = marsnet(&["-q", "link", "design", "--out", "ld"], tmp.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let s: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(tmp.path().join("ld/summary.json")).expect("read"),
+    )
+    .expect("json");
+    let r = &s["results"];
+    for k in [
+        "entry",
+        "parachute",
+        "heatshield",
+        "lander_separation",
+        "touchdown",
+    ] {
+        assert!(r["events_s"][k].is_f64(), "events_s.{k}");
+    }
+    let assets = r["assets"].as_array().expect("assets");
+    assert_eq!(assets.len(), 5);
+    for a in assets {
+        for e in [
+            "entry",
+            "parachute",
+            "lander_separation",
+            "td_plus_1min",
+            "td_plus_5min",
+        ] {
+            for k in ["range_km", "antenna_angle_deg", "elevation_deg"] {
+                assert!(a["events"][e][k].is_f64(), "{} {e}.{k}", a["name"]);
+            }
+            assert!(a["events"][e].get("rx_dbm").is_some());
+            assert!(a["events"][e].get("margin_db").is_some());
+        }
+    }
+    let dte = r["dte"].as_array().expect("dte");
+    assert_eq!(dte.len(), 35);
+    for k in [
+        "launch_date",
+        "entry_epoch_utc",
+        "antenna_angle_at_entry_deg",
+        "earth_elevation_landing_deg",
+        "earth_elevation_landing_plus_60s_deg",
+        "minutes_to_earth_set",
+    ] {
+        assert!(dte[0].get(k).is_some(), "dte.{k}");
+    }
+    assert!(r["sub_mars_point"][0]["lat_deg"].is_f64());
+    for k in ["min_deg", "max_deg", "width_deg"] {
+        assert!(r["mro_window"][k].is_f64(), "mro_window.{k}");
+    }
+    let best = r["marco_best"].as_array().expect("marco_best");
+    assert_eq!(best.len(), 2);
+    for k in ["b_r_km", "b_t_km", "min_margin_db"] {
+        assert!(best[0][k].is_f64(), "marco_best.{k}");
+    }
+    for f in [
+        "events.csv",
+        "links.csv",
+        "dte.csv",
+        "sub_mars_point.csv",
+        "phasing_map.csv",
+        "marco_map.csv",
+        "run.mcap",
+        "config.toml",
+    ] {
+        assert!(tmp.path().join("ld").join(f).is_file(), "{f}");
+    }
+    // A bad key names the file, line and key.
+    std::fs::write(
+        tmp.path().join("bad.toml"),
+        "[timeline]\nstep_s = 1.0\n\n[[orbiter]]\nname = \"MRO\"\nltan_h = 30.0\n",
+    )
+    .expect("write");
+    let bad = marsnet(
+        &[
+            "-q", "link", "design", "--config", "bad.toml", "--out", "bad",
+        ],
+        tmp.path(),
+    );
+    assert_eq!(bad.status.code(), Some(2));
+    let msg = text(&bad.stderr);
+    assert!(
+        msg.contains("bad.toml") && msg.contains("line 6") && msg.contains("orbiter[0].ltan_h"),
+        "{msg}"
+    );
+    assert!(!tmp.path().join("bad").exists());
+}
+
+#[test]
+fn cli_link_mc_three_shards_merged_equal_the_unsharded_run_for_1_and_2_threads() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let base = ["-q", "link", "mc", "--cases", "90", "--seed", "5"];
+    let run = |extra: &[&str]| {
+        let mut args: Vec<&str> = base.to_vec();
+        args.extend(extra);
+        let out = marsnet(&args, tmp.path());
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        out
+    };
+    let whole = run(&["--threads", "2", "--out", "whole"]);
+    run(&["--threads", "1", "--out", "one"]);
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let out = format!("s{k}");
+        run(&["--shard", &shard, "--out", &out]);
+    }
+    let merged = marsnet(
+        &["-q", "merge", "s1", "s2", "s3", "--out", "merged"],
+        tmp.path(),
+    );
+    assert!(merged.status.success(), "{}", text(&merged.stderr));
+    let read = |d: &str| -> serde_json::Value {
+        serde_json::from_str(
+            &std::fs::read_to_string(tmp.path().join(d).join("summary.json")).expect("read"),
+        )
+        .expect("json")
+    };
+    let (w, one, m) = (read("whole"), read("one"), read("merged"));
+    assert_eq!(w["results"], one["results"], "1 vs 2 threads");
+    assert_eq!(w["results"], m["results"], "merged shards vs unsharded");
+    for f in ["traces.csv", "cases.csv", "case_traces.f32", "metrics.csv"] {
+        let b = |d: &str| std::fs::read(tmp.path().join(d).join(f)).expect("read");
+        assert_eq!(b("whole"), b("merged"), "{f}");
+    }
+    assert_eq!(text(&whole.stdout), text(&merged.stdout));
+    let metrics = w["results"]["metrics"].as_array().expect("metrics");
+    assert_eq!(metrics.len(), 5 * 7);
+    assert_eq!(w["results"]["cases"], 90);
+}

@@ -1,5 +1,6 @@
 //! Figures of each run, drawn with `marsnet_output::plot` into `plots/` of the output
-//! directory (SVG and PNG): [`target`] (Albert & Schaub), [`tcm`] (Raofi).
+//! directory (SVG and PNG): [`target`] (Albert & Schaub), [`tcm`] (Raofi), [`link`] and
+//! [`link_mc`] (Wallace et al.).
 
 pub mod link;
 pub mod link_mc;
@@ -21,6 +22,7 @@ pub fn render(chart: &Chart, dir: &Path, stem: &str) -> Result<(), PlotError> {
     }
 }
 
+/// Draw a histogram; one with nothing to draw is skipped like an empty chart.
 pub fn render_histogram(h: &HistogramChart, dir: &Path, stem: &str) -> Result<(), PlotError> {
     match plot::render_histogram(h, dir, stem) {
         Ok(_) | Err(PlotError::NoData { .. }) => Ok(()),
@@ -30,6 +32,7 @@ pub fn render_histogram(h: &HistogramChart, dir: &Path, stem: &str) -> Result<()
 
 const STAR: Rgb = Rgb(240, 190, 0);
 
+/// Yellow star markers, e.g. for targets and aimpoints.
 pub fn star(name: &str, pts: Vec<(f64, f64)>) -> Series {
     Series {
         name: name.into(),

@@ -1,8 +1,10 @@
-//! `link mc` on the embedded InSight scenario.
+//! `link mc` on the embedded InSight scenario: the qualitative findings with the stand-ins,
+//! the event-time spread, thread-count independence, the shard-file round trip, and the time
+//! budget (900 cases × 5 assets at 1 s ≤ 10 s on 2 cores).
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use marsnet_link::design::{ephemeris, run_with};
-use marsnet_link::mc::{results_of, run_cases};
+use marsnet_link::mc::{record, results_of, run_cases};
 use marsnet_link::relay::Epoch;
 use marsnet_link::scenario::LinkScenario;
 use marsnet_stats::ProgressOptions;
@@ -15,7 +17,7 @@ fn quiet() -> ProgressOptions {
 }
 
 #[test]
-fn diag_mc() {
+fn insight_900_cases_findings_and_budget() {
     let sc = LinkScenario::default();
     let (eph, entry) = ephemeris(&sc).unwrap();
     let d = run_with(&sc, &eph, entry).unwrap();
@@ -26,15 +28,89 @@ fn diag_mc() {
     let t = std::time::Instant::now();
     let cases: Vec<u64> = (0..sc.mc.cases as u64).collect();
     let r = run_cases(&sc, &d, ep, &cases, &quiet()).unwrap();
-    println!("{} cases in {:.2} s", r.len(), t.elapsed().as_secs_f64());
+    let s = t.elapsed().as_secs_f64();
+    println!(
+        "{} cases x {} assets in {s:.2} s (budget 10 s)",
+        r.len(),
+        d.assets.len()
+    );
+    assert!(s < 10.0);
     let res = results_of(&sc, &d, &r);
-    println!("{:?}", res.event_times);
-    for m in &res.metrics {
-        println!(
-            "{:12} {:40} {:?}",
-            m.asset,
-            m.metric,
-            m.value.map(|v| (v * 10.0).round() / 10.0)
-        );
+    let m = |asset: &str, key: &str| {
+        res.metrics
+            .iter()
+            .find(|x| x.asset == asset && x.metric == key)
+            .and_then(|x| x.value)
+    };
+    for x in &res.metrics {
+        println!("{:12} {:40} {:?}", x.asset, x.metric, x.value);
     }
+    // Effelsberg below its threshold at every event (paper: "not great").
+    for key in &marsnet_link::mc::results::METRICS[..5] {
+        assert!(m("Effelsberg", key).unwrap() < 0.0, "Effelsberg {key}");
+    }
+    // The MarCOs dip around parachute deploy (wrist motion sweeping the WPA lows), far below
+    // their margin at lander separation; MarCO-B (south) dips deeper than MarCO-A here.
+    for a in ["MarCO-A", "MarCO-B"] {
+        let (pd, ls) = (
+            m(a, "link_at_parachute_db").unwrap(),
+            m(a, "link_at_lander_separation_db").unwrap(),
+        );
+        println!("{a}: chute deploy {pd:.1} dB, lander separation {ls:.1} dB");
+        assert!(pd < ls - 5.0);
+    }
+    // MRO after touchdown: above threshold with the 1 % worst case and ≥ 10° elevation over
+    // TD → TD + 1 min (the phasing guideline).
+    assert!(m("MRO", "link_at_td_plus_1min_db").unwrap() > 0.0);
+    assert!(m("MRO", "min_elevation_td_to_td_plus_1min_deg").unwrap() > 10.0);
+    // Event spread brackets the nominal.
+    let ev = d.track.edl.events;
+    let et = res.event_times;
+    assert!(et.parachute.p1_s < ev.parachute_s && ev.parachute_s < et.parachute.p99_s);
+    assert!(
+        et.lander_separation.p1_s < ev.lander_separation_s
+            && ev.lander_separation_s < et.lander_separation.p99_s
+    );
+    // Shard files round trip: results from the read-back cases are identical.
+    let names: Vec<String> = d.assets.iter().map(|a| a.asset.name.clone()).collect();
+    let (no, nf) = (sc.orbiters.len(), sc.flybys.len());
+    let back = record::read(
+        &record::to_csv(&names, no, nf, &r),
+        &record::traces_bytes(&r),
+        &names,
+        no,
+        nf,
+        "memory",
+    )
+    .unwrap();
+    assert_eq!(results_of(&sc, &d, &back), res);
+}
+
+#[test]
+fn cases_identical_for_one_and_two_threads() {
+    let mut sc = LinkScenario::default();
+    sc.mc.cases = 40;
+    let (eph, entry) = ephemeris(&sc).unwrap();
+    let d = run_with(&sc, &eph, entry).unwrap();
+    let ep = Epoch {
+        eph: &eph,
+        entry_tdb_s: entry,
+    };
+    let cases: Vec<u64> = (0..40).collect();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let a = one.install(|| run_cases(&sc, &d, ep, &cases, &quiet()).unwrap());
+    let b = two.install(|| run_cases(&sc, &d, ep, &cases, &quiet()).unwrap());
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    // A shard's cases equal the same cases of the whole run.
+    let odd: Vec<u64> = (0..40).filter(|c| c % 2 == 1).collect();
+    let c = run_cases(&sc, &d, ep, &odd, &quiet()).unwrap();
+    let whole_odd: Vec<_> = a.iter().filter(|x| x.case % 2 == 1).cloned().collect();
+    assert_eq!(format!("{c:?}"), format!("{whole_odd:?}"));
 }

@@ -15,6 +15,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::font::{ensure_font, font, text_size};
+use super::key::Key;
 use super::scale::{self, Extent, Span, Ticks, internal_ranges, y_axis_value};
 
 /// A point in axis space.
@@ -34,7 +35,7 @@ pub(crate) struct Fonts {
 }
 
 impl Fonts {
-    fn for_size(w: u32, h: u32) -> Fonts {
+    pub(crate) fn for_size(w: u32, h: u32) -> Fonts {
         let s = ((f64::from(w) * f64::from(h)).sqrt() / (900.0f64 * 650.0).sqrt()).clamp(0.8, 4.0);
         Fonts {
             s,
@@ -67,13 +68,13 @@ pub(crate) struct Layout {
 
 impl Layout {
     fn new(
-        width: u32,
-        height: u32,
+        (width, height): (u32, u32),
         f: &Fonts,
         has_title: bool,
         has_x_label: bool,
         has_y_label: bool,
         y_tick_w: u32,
+        key_w: u32,
     ) -> Layout {
         let s = f.s;
         let px = |v: f64| v.round().max(0.0) as u32;
@@ -104,7 +105,7 @@ impl Layout {
             top: px(4.0 * s),
             bottom: margin,
             left: margin,
-            right: margin.max(px(f.tick * 2.2)),
+            right: margin.max(px(f.tick * 2.2)) + key_w,
             x_area,
             y_area,
             tick_len,
@@ -239,6 +240,8 @@ pub(crate) struct Figure {
     pub layout: Layout,
     pub x: Axis,
     pub y: Axis,
+    /// Opaque grid cells `(corner, corner, colour)` in axis space, drawn first.
+    pub cells: Vec<(Pt, Pt, Rgb)>,
     /// Translucent rectangles `(corner, corner, colour)` in axis space.
     pub bands: Vec<(Pt, Pt, Rgb)>,
     /// Histogram bars `(x0, x1, count)` and their colour.
@@ -249,11 +252,13 @@ pub(crate) struct Figure {
     pub ref_lines: Vec<(Pt, Pt, Rgb)>,
     pub labels: Vec<Label>,
     pub legend: Option<Legend>,
+    /// The key beside the plot (grid charts), in the right margin.
+    pub key: Option<Key>,
 }
 
 impl Figure {
     /// Plot-pixel position of an axis-space point.
-    fn to_px(&self, (x, y): (f64, f64)) -> (f64, f64) {
+    pub(crate) fn to_px(&self, (x, y): (f64, f64)) -> (f64, f64) {
         let (w, h) = self.layout.plot_px();
         (
             self.x.frac(x) * f64::from(w),
@@ -339,6 +344,7 @@ fn layout_axes<F>(
     texts: Texts<'_>,
     log_y: bool,
     y_min_step: f64,
+    key_w: u32,
     mut ranges: F,
 ) -> Result<(Fonts, Layout, Axis, Axis), PlotError>
 where
@@ -349,13 +355,13 @@ where
     let mut result = None;
     for _ in 0..4 {
         let layout = Layout::new(
-            w,
-            h,
+            (w, h),
             &fonts,
             !texts.title.is_empty(),
             !texts.x_label.is_empty(),
             !texts.y_label.is_empty(),
             y_tick_w,
+            key_w,
         );
         let (pw, ph) = layout.plot_px();
         let (xr, yr) = ranges(pw, ph)?;
@@ -506,7 +512,7 @@ impl Placer {
     }
 }
 
-fn darker(c: Rgb, f: f64) -> Rgb {
+pub(crate) fn darker(c: Rgb, f: f64) -> Rgb {
     let m = |v: u8| (f64::from(v) * f).round().clamp(0.0, 255.0) as u8;
     Rgb(m(c.0), m(c.1), m(c.2))
 }
@@ -667,6 +673,11 @@ fn place_annotations(
 
 /// Prepares a line / scatter chart.
 pub(crate) fn prepare_chart(chart: &Chart) -> Result<Figure, PlotError> {
+    prepare_chart_with_key(chart, 0)
+}
+
+/// Prepares a line / scatter chart leaving `key_w` pixels on the right for a [`Key`].
+pub(crate) fn prepare_chart_with_key(chart: &Chart, key_w: u32) -> Result<Figure, PlotError> {
     ensure_font()?;
     check_size(chart.width_px, chart.height_px)?;
     let log = chart.log_y;
@@ -680,6 +691,7 @@ pub(crate) fn prepare_chart(chart: &Chart) -> Result<Figure, PlotError> {
         },
         log,
         0.0,
+        key_w,
         |w, h| internal_ranges(chart, w, h),
     )?;
     let xr = (x.lo, x.hi);
@@ -692,6 +704,7 @@ pub(crate) fn prepare_chart(chart: &Chart) -> Result<Figure, PlotError> {
         layout,
         x,
         y,
+        cells: Vec::new(),
         bands: Vec::new(),
         bars: Vec::new(),
         bar_color: Rgb::BLACK,
@@ -699,6 +712,7 @@ pub(crate) fn prepare_chart(chart: &Chart) -> Result<Figure, PlotError> {
         ref_lines: Vec::new(),
         labels: Vec::new(),
         legend: None,
+        key: None,
     };
 
     let mut band_labels = Vec::new();
@@ -859,6 +873,7 @@ pub(crate) fn prepare_histogram(hc: &HistogramChart) -> Result<Figure, PlotError
         },
         false,
         1.0,
+        0,
         |_, _| Ok((xr, yr)),
     )?;
     let mut fig = Figure {
@@ -869,6 +884,7 @@ pub(crate) fn prepare_histogram(hc: &HistogramChart) -> Result<Figure, PlotError
         layout,
         x,
         y,
+        cells: Vec::new(),
         bands: Vec::new(),
         bars: counts
             .iter()
@@ -884,6 +900,7 @@ pub(crate) fn prepare_histogram(hc: &HistogramChart) -> Result<Figure, PlotError
         ref_lines: Vec::new(),
         labels: Vec::new(),
         legend: None,
+        key: None,
     };
     let mut ref_labels = Vec::new();
     for r in &hc.ref_lines {
@@ -910,7 +927,7 @@ pub(crate) fn prepare_histogram(hc: &HistogramChart) -> Result<Figure, PlotError
     Ok(fig)
 }
 
-fn color(c: Rgb) -> RGBColor {
+pub(crate) fn color(c: Rgb) -> RGBColor {
     RGBColor(c.0, c.1, c.2)
 }
 
@@ -928,7 +945,7 @@ fn star(r: f64) -> Vec<(i32, i32)> {
         .collect()
 }
 
-type DrawResult<E> = Result<(), DrawingAreaErrorKind<E>>;
+pub(crate) type DrawResult<E> = Result<(), DrawingAreaErrorKind<E>>;
 
 /// Draws markers at pixel positions on a pixel-coordinate area.
 fn draw_markers_px<DB: DrawingBackend>(
@@ -993,6 +1010,42 @@ fn draw_markers_px<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Splits a pixel polyline (consecutive duplicates removed) where it turns by more than 100°.
+///
+/// plotters strokes a path wider than 1 px as one polygon offset from the line, and at a
+/// near-reversal the inner offset corner lies far away from the line: a spike out of the plot
+/// (plotters issue #549), common where dense data round to back-and-forth pixel steps. Pieces
+/// meeting at such a turn are stroked separately; their ends overlap at the shared vertex.
+pub(crate) fn split_sharp_turns(mut pts: Vec<(i32, i32)>) -> Vec<Vec<(i32, i32)>> {
+    pts.dedup();
+    let mut out = Vec::new();
+    let mut cur: Vec<(i32, i32)> = Vec::new();
+    for k in 0..pts.len() {
+        cur.push(pts[k]);
+        if k == 0 || k + 1 == pts.len() {
+            continue;
+        }
+        let a = (
+            f64::from(pts[k].0 - pts[k - 1].0),
+            f64::from(pts[k].1 - pts[k - 1].1),
+        );
+        let b = (
+            f64::from(pts[k + 1].0 - pts[k].0),
+            f64::from(pts[k + 1].1 - pts[k].1),
+        );
+        let dot = a.0 * b.0 + a.1 * b.1;
+        // cos(100°) ≈ −0.174
+        if dot < -0.174 * a.0.hypot(a.1) * b.0.hypot(b.1) {
+            out.push(std::mem::take(&mut cur));
+            cur.push(pts[k]);
+        }
+    }
+    if cur.len() >= 2 {
+        out.push(cur);
+    }
+    out
+}
+
 /// Draws a polyline in pixel coordinates.
 fn draw_line_px<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -1003,10 +1056,74 @@ fn draw_line_px<DB: DrawingBackend>(
     dash: i32,
 ) -> DrawResult<DB::ErrorType> {
     let style = color(c).stroke_width(width.max(1));
-    if dashed {
-        area.draw(&DashedPathElement::new(pts, dash, dash * 2 / 3, style))
+    let pieces = if width > 1 {
+        split_sharp_turns(pts)
     } else {
-        area.draw(&PathElement::new(pts, style))
+        vec![pts]
+    };
+    for piece in pieces {
+        if dashed {
+            area.draw(&DashedPathElement::new(piece, dash, dash * 2 / 3, style))?;
+        } else {
+            area.draw(&PathElement::new(piece, style))?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws the legend sample of a series style between `x0` and `x1` at height `cy` (pixels of
+/// `area`).
+pub(crate) fn draw_legend_sample<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    style: &SeriesStyle,
+    (x0, x1): (i32, i32),
+    cy: i32,
+    f: &Fonts,
+    dash: i32,
+) -> DrawResult<DB::ErrorType> {
+    let xm = (x0 + x1) / 2;
+    match *style {
+        SeriesStyle::Line {
+            color: c,
+            width,
+            dashed,
+        } => draw_line_px(
+            area,
+            vec![(x0, cy), (x1, cy)],
+            c,
+            width,
+            dashed,
+            dash / 2 + 2,
+        ),
+        SeriesStyle::Markers {
+            color: c,
+            size,
+            marker,
+            filled,
+        } => draw_markers_px(
+            area,
+            &[(xm, cy)],
+            c,
+            size.clamp(3, (f.legend * 0.4) as u32),
+            marker,
+            filled,
+        ),
+        SeriesStyle::LineMarkers {
+            color: c,
+            width,
+            size,
+            marker,
+        } => {
+            draw_line_px(area, vec![(x0, cy), (x1, cy)], c, width, false, dash)?;
+            draw_markers_px(
+                area,
+                &[(xm, cy)],
+                c,
+                size.clamp(2, (f.legend * 0.4) as u32),
+                marker,
+                true,
+            )
+        }
     }
 }
 
@@ -1074,6 +1191,11 @@ fn draw_inner<DB: DrawingBackend>(
         mesh.draw()?;
     }
 
+    chart.draw_series(
+        fig.cells
+            .iter()
+            .map(|&(p, q, c)| Rectangle::new([p, q], color(c).filled())),
+    )?;
     for &(p, q, c) in &fig.bands {
         chart.draw_series(std::iter::once(Rectangle::new(
             [p, q],
@@ -1186,56 +1308,16 @@ fn draw_inner<DB: DrawingBackend>(
             let cy = lg.y + lg.pad + lg.row_h * i as i32 + lg.row_h / 2;
             let x0 = lg.x + lg.pad;
             let x1 = x0 + lg.sample_w;
-            let xm = (x0 + x1) / 2;
-            match *style {
-                SeriesStyle::Line {
-                    color: c,
-                    width,
-                    dashed,
-                } => draw_line_px(
-                    &area,
-                    vec![(x0, cy), (x1, cy)],
-                    c,
-                    width,
-                    dashed,
-                    dash / 2 + 2,
-                )?,
-                SeriesStyle::Markers {
-                    color: c,
-                    size,
-                    marker,
-                    filled,
-                } => draw_markers_px(
-                    &area,
-                    &[(xm, cy)],
-                    c,
-                    size.clamp(3, (f.legend * 0.4) as u32),
-                    marker,
-                    filled,
-                )?,
-                SeriesStyle::LineMarkers {
-                    color: c,
-                    width,
-                    size,
-                    marker,
-                } => {
-                    draw_line_px(&area, vec![(x0, cy), (x1, cy)], c, width, false, dash)?;
-                    draw_markers_px(
-                        &area,
-                        &[(xm, cy)],
-                        c,
-                        size.clamp(2, (f.legend * 0.4) as u32),
-                        marker,
-                        true,
-                    )?;
-                }
-            }
+            draw_legend_sample(&area, style, (x0, x1), cy, f, dash)?;
             area.draw_text(
                 name,
                 &text(f.legend, HPos::Left, VPos::Center),
                 (x1 + lg.pad, cy),
             )?;
         }
+    }
+    if let Some(key) = &fig.key {
+        key.draw(root, fig, (by, ph), dash)?;
     }
     Ok((pw, ph))
 }

@@ -15,6 +15,9 @@
 //!   scale; the data are never distorted.
 //! * A legend (semi-opaque, in the plot corner covering the fewest data points, upper right
 //!   preferred) lists the series with a non-empty name.
+//! * [`GridChart`] / [`render_grid`]: heat maps — cells coloured by class or through a
+//!   [`ColorScale`], [`Contours`] traced by marching squares ([`contour_lines`]), overlays, and
+//!   a key (colour bar, swatches, named lines) beside the plot.
 //!
 //! ```no_run
 //! use marsnet_output::plot::{render, Chart, RefLine, Rgb, Series, PALETTE};
@@ -32,14 +35,19 @@
 
 use std::path::{Path, PathBuf};
 
+mod contour;
 mod draw;
 mod font;
+mod grid;
+mod key;
 mod scale;
 #[cfg(test)]
 mod tests;
 
+pub use contour::contour_lines;
 pub use draw::plot_area_px;
 pub use font::FONT_FAMILY;
+pub use grid::{ColorScale, Contours, GridCells, GridChart, VIRIDIS, render_grid};
 pub use scale::{AxisRanges, axis_ranges};
 
 /// An sRGB colour.
@@ -342,6 +350,15 @@ pub enum PlotError {
         /// The chart's title.
         title: String,
         /// What is missing.
+        reason: String,
+    },
+    /// A [`GridChart`] whose axes are not finite and strictly increasing, or whose cell or
+    /// contour data do not match its axes.
+    #[error("invalid grid in \"{title}\": {reason}")]
+    InvalidGrid {
+        /// The chart's title.
+        title: String,
+        /// What is wrong.
         reason: String,
     },
     /// Width or height below [`MIN_SIZE_PX`] or above 20 000.

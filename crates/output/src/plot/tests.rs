@@ -531,3 +531,63 @@ fn demo() {
     };
     eprintln!("{:?}", render(&cloud, dir, "cloud").unwrap());
 }
+
+/// Wide lines are split at near-reversals (plotters strokes a wide path as one polygon whose
+/// inner corner at a reversal spikes far off the line).
+#[test]
+fn wide_lines_split_at_sharp_turns() {
+    use super::draw::split_sharp_turns;
+    // The pixel path of a margin series that dropped 30 dB in one step (seen in a PNG).
+    let p = vec![(419, 138), (420, 138), (420, 137), (421, 378), (422, 378)];
+    let pieces = split_sharp_turns(p);
+    assert_eq!(
+        pieces,
+        vec![
+            vec![(419, 138), (420, 138), (420, 137)],
+            vec![(420, 137), (421, 378), (422, 378)],
+        ]
+    );
+    // Gentle turns and duplicates: one piece, duplicates dropped.
+    let q = split_sharp_turns(vec![(0, 0), (10, 0), (10, 0), (20, 5), (30, 20)]);
+    assert_eq!(q, vec![vec![(0, 0), (10, 0), (20, 5), (30, 20)]]);
+
+    // No ink of a noisy wide line outside the plot area of the bitmap.
+    let mut rng = Rng(17);
+    let pts: Vec<(f64, f64)> = (0..3000)
+        .map(|i| {
+            (
+                f64::from(i),
+                if rng.uniform() < 0.02 {
+                    -30.0
+                } else {
+                    rng.normal()
+                },
+            )
+        })
+        .collect();
+    let chart = Chart {
+        series: vec![Series::line("", pts, Rgb(255, 0, 255))],
+        ..Chart::default()
+    };
+    let fig = prepare_chart(&chart).unwrap();
+    let (w, h) = (fig.layout.width, fig.layout.height);
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    let (pw, ph) = {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        draw_figure(&root, &fig).unwrap()
+    };
+    let l = &fig.layout;
+    let (x0, y0) = (l.left + l.y_area, l.title_h + l.top);
+    let mut outside = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let k = ((y * w + x) * 3) as usize;
+            let magenta = buf[k] > 200 && buf[k + 1] < 60 && buf[k + 2] > 200;
+            let inside = x + 2 >= x0 && x <= x0 + pw + 2 && y + 2 >= y0 && y <= y0 + ph + 2;
+            if magenta && !inside {
+                outside += 1;
+            }
+        }
+    }
+    assert_eq!(outside, 0, "{outside} line pixels outside the plot");
+}
