@@ -1,13 +1,16 @@
 //! `link` hot paths (30-link.md "Performance"): the whole `link design` on `insight-2018`
 //! (target ≤ 10 s with a ≥ 120 × 150 phasing map and a ≥ 40 × 40 flyby map), the two maps
-//! alone, and one lander → asset link evaluation.
+//! alone, one lander → asset link evaluation, and `link mc`: one case and the 900 cases
+//! (target ≤ 10 s for 900 cases × 5 assets at 1 s).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marsnet_link::design::{self, ephemeris, nominal_track};
 use marsnet_link::marco_map::marco_map;
+use marsnet_link::mc::{case::McSetup, run_cases};
 use marsnet_link::phasing::phasing_map;
 use marsnet_link::relay::{Epoch, Transmitter, build_assets, evaluate, lander_approach};
 use marsnet_link::scenario::LinkScenario;
+use marsnet_stats::ProgressOptions;
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
@@ -45,6 +48,26 @@ fn benches(c: &mut Criterion) {
             .expect("map")
         })
     });
+    let d = design::run_with(&sc, &eph, entry).expect("design");
+    let setup = McSetup::new(&sc, &d, ep).expect("setup");
+    let mut k = 0u64;
+    c.bench_function("link_mc_one_case", |b| {
+        b.iter(|| {
+            k += 1;
+            setup.run_case(black_box(k)).expect("case")
+        })
+    });
+    let cases: Vec<u64> = (0..900).collect();
+    let quiet = ProgressOptions {
+        enabled: false,
+        label: String::new(),
+    };
+    let mut g = c.benchmark_group("link_mc");
+    g.sample_size(10);
+    g.bench_function("link_mc_900_cases", |b| {
+        b.iter(|| run_cases(&sc, &d, ep, black_box(&cases), &quiet).expect("mc"))
+    });
+    g.finish();
     let l = track.state_at(250.0).expect("state");
     let p = assets[0].point_at(ep, 250.0).expect("point");
     c.bench_function("link_evaluate_one", |b| {

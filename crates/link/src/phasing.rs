@@ -143,14 +143,22 @@ fn classify(
 }
 
 /// An orbiter asset with its geometry re-phased to M at the entry epoch.
-fn rephased(asset: &RelayAsset, base: &Orbiter, m_deg: f64, entry_tdb_s: f64) -> RelayAsset {
+fn rephased(
+    asset: &RelayAsset,
+    base: &Orbiter,
+    m_deg: f64,
+    entry_tdb_s: f64,
+) -> Result<RelayAsset, RelayError> {
     let o = base
         .phased_at(m_deg.to_radians(), entry_tdb_s)
-        .unwrap_or(*base);
-    RelayAsset {
+        .map_err(|source| RelayError::Orbiter {
+            name: asset.name.clone(),
+            source,
+        })?;
+    Ok(RelayAsset {
         geometry: AssetGeometry::Orbiter(o),
         ..asset.clone()
-    }
+    })
 }
 
 /// Whether the orbiter at M meets the guidelines (module docs).
@@ -218,7 +226,7 @@ pub fn phasing_map(
     let per_row: Vec<Row> = rows
         .par_iter()
         .map(|&m| -> Result<Row, RelayError> {
-            let a = rephased(asset, base, m, ep.entry_tdb_s);
+            let a = rephased(asset, base, m, ep.entry_tdb_s)?;
             let mut out = (
                 Vec::with_capacity(nc),
                 Vec::with_capacity(nc),
@@ -250,7 +258,7 @@ pub fn phasing_map(
     let ok_at = |m: f64| -> Result<bool, RelayError> {
         acceptable(
             cfg,
-            &rephased(asset, base, m, ep.entry_tdb_s),
+            &rephased(asset, base, m, ep.entry_tdb_s)?,
             tx,
             ep,
             &entry,
