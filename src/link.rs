@@ -439,14 +439,7 @@ fn mc_cmd(args: &LinkMcArgs, ui: &Ui) -> Result<(), Failure> {
         .map_err(|e| Failure::Analysis(e.into()))?;
     let results = marsnet_link::mc::results_of(sc, &d, &records);
     let mut value = mc_summary(sc, &results)?;
-    if shard != marsnet_stats::Shard::whole()
-        && let Some(obj) = value.as_object_mut()
-    {
-        obj.insert(
-            "shard".into(),
-            serde_json::json!({"index": shard.index, "count": shard.count, "total_trials": sc.mc.cases}),
-        );
-    }
+    crate::run::mark_shard(&mut value, shard, sc.mc.cases);
     let text = mc_text(&results);
     let log = run.open_mcap(Some(sc.mc.seed))?;
     write_mc_outputs(&run.out, log, sc, &d, &results, &records, &text)?;

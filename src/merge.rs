@@ -118,6 +118,26 @@ fn shard_config(shards: &[ShardDir]) -> Result<Vec<u8>, Failure> {
         .context("reading the shard's config.toml")?)
 }
 
+/// run.mcap of a merged run, with the shards' metadata and config attachment.
+fn merged_log(
+    out_dir: &OutputDir,
+    command: &str,
+    seed: Option<u64>,
+    config: &[u8],
+) -> Result<marsnet_output::McapLog, Failure> {
+    let meta = marsnet_output::RunMetadata {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        command: command.into(),
+        seed,
+        argv: std::env::args().collect(),
+        config_sha256: sha256_hex(config),
+    };
+    Ok(
+        marsnet_output::McapLog::create(&out_dir.path().join("run.mcap"), &meta, config)
+            .map_err(anyhow::Error::from)?,
+    )
+}
+
 /// Write config.toml and summary.json, then move the directory into place.
 fn finish(
     out_dir: OutputDir,
@@ -187,15 +207,7 @@ fn merge_tcm(
     let out_dir = OutputDir::create(out, force).map_err(|e| Failure::Input(e.into()))?;
     let config = shard_config(shards)?;
     let seed = first.summary["seed"].as_u64();
-    let meta = marsnet_output::RunMetadata {
-        version: env!("CARGO_PKG_VERSION").to_string(),
-        command: "tcm mc".into(),
-        seed,
-        argv: std::env::args().collect(),
-        config_sha256: sha256_hex(&config),
-    };
-    let log = marsnet_output::McapLog::create(&out_dir.path().join("run.mcap"), &meta, &config)
-        .map_err(anyhow::Error::from)?;
+    let log = merged_log(&out_dir, "tcm mc", seed, &config)?;
     let text = crate::tcm::mc_text(&results, seed.unwrap_or(0));
     crate::tcm::write_mc_outputs(&out_dir, log, &results, &records, &text)?;
     print!("{text}");
@@ -267,15 +279,7 @@ fn merge_link(
     let value = crate::link::mc_summary(&sc, &results)?;
     let out_dir = OutputDir::create(out, force).map_err(|e| Failure::Input(e.into()))?;
     let seed = shards[0].summary["seed"].as_u64();
-    let meta = marsnet_output::RunMetadata {
-        version: env!("CARGO_PKG_VERSION").to_string(),
-        command: "link mc".into(),
-        seed,
-        argv: std::env::args().collect(),
-        config_sha256: sha256_hex(&config),
-    };
-    let log = marsnet_output::McapLog::create(&out_dir.path().join("run.mcap"), &meta, &config)
-        .map_err(anyhow::Error::from)?;
+    let log = merged_log(&out_dir, "link mc", seed, &config)?;
     let report = crate::link::mc_text(&results);
     crate::link::write_mc_outputs(&out_dir, log, &sc, &d, &results, &records, &report)?;
     print!("{report}");

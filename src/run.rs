@@ -126,3 +126,16 @@ impl<T> Run<T> {
         Ok(self.out.commit()?)
     }
 }
+
+/// `results` of a shard run carry `shard: {index, count, total_trials}` (what `marsnet merge`
+/// checks); an unsharded run's are left as they are.
+pub fn mark_shard(results: &mut serde_json::Value, shard: marsnet_stats::Shard, total: usize) {
+    if shard != marsnet_stats::Shard::whole()
+        && let Some(obj) = results.as_object_mut()
+    {
+        obj.insert(
+            "shard".into(),
+            serde_json::json!({"index": shard.index, "count": shard.count, "total_trials": total}),
+        );
+    }
+}

@@ -454,14 +454,7 @@ fn mc_cmd(args: &McArgs, ui: &Ui) -> Result<(), Failure> {
         .map_err(|e| Failure::Analysis(e.into()))?;
     let network = serde_json::to_value(&mc.design).map_err(anyhow::Error::from)?;
     let mut results = mc_results_json(&mc.nominal, &mc.records, &network)?;
-    if shard != marsnet_stats::Shard::whole()
-        && let Some(obj) = results.as_object_mut()
-    {
-        obj.insert(
-            "shard".into(),
-            serde_json::json!({"index": shard.index, "count": shard.count, "total_trials": sc.mc.trials}),
-        );
-    }
+    crate::run::mark_shard(&mut results, shard, sc.mc.trials);
     write_mc_files(&run.out, &mc.probes, &mc.nominal, &mc.records).map_err(anyhow::Error::from)?;
     let seed = sc.mc.seed;
     let mut log = run.open_mcap(Some(seed))?;

@@ -293,14 +293,7 @@ fn mc_cmd(args: &TcmMcArgs, ui: &Ui) -> Result<(), Failure> {
     let mc = marsnet_tcm::mc::run(sc, &d, &trials, &progress)
         .map_err(|e| Failure::Analysis(e.into()))?;
     let mut results = serde_json::to_value(&mc.results).map_err(anyhow::Error::from)?;
-    if shard != marsnet_stats::Shard::whole()
-        && let Some(obj) = results.as_object_mut()
-    {
-        obj.insert(
-            "shard".into(),
-            serde_json::json!({"index": shard.index, "count": shard.count, "total_trials": sc.mc.samples}),
-        );
-    }
+    crate::run::mark_shard(&mut results, shard, sc.mc.samples);
     let text = mc_text(&mc.results, sc.mc.seed);
     let log = run.open_mcap(Some(sc.mc.seed))?;
     write_mc_outputs(&run.out, log, &mc.results, &mc.records, &text)?;
