@@ -78,18 +78,32 @@ fn gather<R>(
     parse: impl Fn(&str, &str) -> Result<Vec<R>, String>,
     index: impl Fn(&R) -> u64,
 ) -> Result<Vec<R>, Failure> {
+    gather_with(
+        shards,
+        |s| {
+            let p = s.dir.join(file);
+            let text = std::fs::read_to_string(&p)
+                .with_context(|| format!("cannot read `{}`", p.display()))
+                .map_err(Failure::Input)?;
+            parse(&text, &p.display().to_string()).map_err(|e| Failure::Input(anyhow!(e)))
+        },
+        index,
+    )
+}
+
+/// [`gather`] with the shard's records read by `read`.
+fn gather_with<R>(
+    shards: &[ShardDir],
+    read: impl Fn(&ShardDir) -> Result<Vec<R>, Failure>,
+    index: impl Fn(&R) -> u64,
+) -> Result<Vec<R>, Failure> {
     let mut records = Vec::new();
     for s in shards {
-        let p = s.dir.join(file);
-        let text = std::fs::read_to_string(&p)
-            .with_context(|| format!("cannot read `{}`", p.display()))
-            .map_err(Failure::Input)?;
-        let recs =
-            parse(&text, &p.display().to_string()).map_err(|e| Failure::Input(anyhow!(e)))?;
+        let recs = read(s)?;
         if let Some(r) = recs.iter().find(|r| index(r) % s.count != s.index - 1) {
             return Err(Failure::Input(anyhow!(
                 "`{}` holds record {} which does not belong to shard {}/{}",
-                p.display(),
+                s.dir.display(),
                 index(r),
                 s.index,
                 s.count
@@ -235,46 +249,28 @@ fn merge_link(
     let d = marsnet_link::design::run_with(&sc, &eph, entry)
         .map_err(|e| Failure::Analysis(e.into()))?;
     let names: Vec<String> = d.assets.iter().map(|a| a.asset.name.clone()).collect();
-    let mut records = Vec::new();
-    for s in shards {
-        let csv_path = s.dir.join("cases.csv");
-        let bin_path = s.dir.join("case_traces.f32");
-        let csv_text = std::fs::read_to_string(&csv_path)
-            .with_context(|| format!("cannot read `{}`", csv_path.display()))
-            .map_err(Failure::Input)?;
-        let bin = std::fs::read(&bin_path)
-            .with_context(|| format!("cannot read `{}`", bin_path.display()))
-            .map_err(Failure::Input)?;
-        let recs = marsnet_link::mc::record::read(
-            &csv_text,
-            &bin,
-            &names,
-            sc.orbiters.len(),
-            sc.flybys.len(),
-            &s.dir.display().to_string(),
-        )
-        .map_err(|e| Failure::Input(anyhow!(e)))?;
-        if let Some(r) = recs.iter().find(|r| r.case % s.count != s.index - 1) {
-            return Err(Failure::Input(anyhow!(
-                "`{}` holds case {} which does not belong to shard {}/{}",
-                s.dir.display(),
-                r.case,
-                s.index,
-                s.count
-            )));
-        }
-        records.extend(recs);
-    }
-    records.sort_by_key(|r| r.case);
-    let unique = records.windows(2).all(|w| w[0].case != w[1].case);
-    if !unique || records.len() != sc.mc.cases {
-        return Err(Failure::Input(anyhow!(
-            "the shards hold {} cases{}, the run has {}",
-            records.len(),
-            if unique { "" } else { " with duplicates" },
-            sc.mc.cases
-        )));
-    }
+    let records = gather_with(
+        shards,
+        |s| {
+            let read = |f: &str| {
+                let p = s.dir.join(f);
+                std::fs::read(&p)
+                    .with_context(|| format!("cannot read `{}`", p.display()))
+                    .map_err(Failure::Input)
+            };
+            let csv_text = String::from_utf8_lossy(&read("cases.csv")?).into_owned();
+            marsnet_link::mc::record::read(
+                &csv_text,
+                &read("case_traces.f32")?,
+                &names,
+                sc.orbiters.len(),
+                sc.flybys.len(),
+                &s.dir.display().to_string(),
+            )
+            .map_err(|e| Failure::Input(anyhow!(e)))
+        },
+        |r| r.case,
+    )?;
     let results = marsnet_link::mc::results_of(&sc, &d, &records);
     let value = crate::link::mc_summary(&sc, &results)?;
     let out_dir = OutputDir::create(out, force).map_err(|e| Failure::Input(e.into()))?;

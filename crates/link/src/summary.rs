@@ -87,23 +87,15 @@ pub struct AssetSummary {
     pub relay_window_s: f64,
 }
 
-/// `mro_window`.
+/// `mro_window`: the phased orbiter and its window (`min_deg`, `max_deg`, `width_deg`, the
+/// timing margin and the targetable range).
 #[derive(Debug, Clone, Serialize)]
 pub struct WindowSummary {
     /// The phased orbiter.
     pub orbiter: String,
-    /// Southern edge, deg of mean anomaly at entry.
-    pub min_deg: f64,
-    /// Northern edge, deg.
-    pub max_deg: f64,
-    /// Width, deg.
-    pub width_deg: f64,
-    /// Timing margin as mean anomaly, deg.
-    pub margin_deg: f64,
-    /// Targetable range (edges shrunk by the margin), deg.
-    pub target_min_deg: f64,
-    /// Targetable range, upper, deg.
-    pub target_max_deg: f64,
+    /// The window.
+    #[serde(flatten)]
+    pub window: crate::phasing::PhasingWindow,
 }
 
 /// Context beside the contract keys.
@@ -216,12 +208,7 @@ pub fn design_summary(d: &LinkDesign, relay_start_s: f64) -> DesignSummary {
         sub_mars_point: d.sub_mars.clone(),
         mro_window: d.phasing.window.map(|w| WindowSummary {
             orbiter: d.phasing.orbiter.clone(),
-            min_deg: w.min_deg,
-            max_deg: w.max_deg,
-            width_deg: w.width_deg,
-            margin_deg: w.margin_deg,
-            target_min_deg: w.target_min_deg,
-            target_max_deg: w.target_max_deg,
+            window: w,
         }),
         marco_best: d.marco.best.clone(),
         roll_sweep: d.roll_sweep.iter().map(roll_summary).collect(),
