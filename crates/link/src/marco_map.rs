@@ -34,8 +34,7 @@ use serde::Serialize;
 
 use crate::edl::Antenna;
 use crate::relay::{
-    AssetGeometry, Epoch, LanderApproach, RelayAsset, RelayError, Transmitter, flyby_geometry,
-    occulting_spheroid,
+    Epoch, LanderApproach, RelayAsset, RelayError, Transmitter, flyby_geometry, occulting_spheroid,
 };
 use crate::scenario::{FlybyConfig, MarcoMapConfig, TimelineConfig};
 use crate::track::{LanderState, LanderTrack};
@@ -282,11 +281,6 @@ pub fn marco_map(
         lander_b_km: (lr, lt),
         best,
     })
-}
-
-/// Whether `asset` is a flyby (the map's template).
-pub fn is_flyby(asset: &RelayAsset) -> bool {
-    matches!(asset.geometry, AssetGeometry::Flyby { .. })
 }
 
 #[cfg(test)]

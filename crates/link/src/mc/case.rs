@@ -405,14 +405,4 @@ impl<'a> McSetup<'a> {
         }
         Ok(out)
     }
-
-    /// The scenario.
-    pub fn scenario(&self) -> &LinkScenario {
-        self.sc
-    }
-
-    /// The nominal design.
-    pub fn design(&self) -> &LinkDesign {
-        self.design
-    }
 }
