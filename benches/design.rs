@@ -4,9 +4,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marsnet_scenario::{Source, load};
-use marsnet_target::TargetScenario;
-use marsnet_target::delivery::Delivery;
-use marsnet_target::targeting::Jacobian;
+use marsnet_probes::TargetScenario;
+use marsnet_probes::delivery::Delivery;
+use marsnet_probes::targeting::Jacobian;
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
@@ -33,7 +33,7 @@ fn benches(c: &mut Criterion) {
         .expect("pool");
     c.bench_function("target_design_default_2_threads", |b| {
         b.iter(|| {
-            pool2.install(|| marsnet_target::design::report(&models, &sc.design).expect("design"))
+            pool2.install(|| marsnet_probes::design::report(&models, &sc.design).expect("design"))
         })
     });
 }

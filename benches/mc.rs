@@ -6,9 +6,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use marsnet_dynamics::sphere::LatLon;
 use marsnet_scenario::{Source, load};
 use marsnet_stats::{ProgressOptions, Shard};
-use marsnet_target::TargetScenario;
-use marsnet_target::delivery::Delivery;
-use marsnet_target::mc::{McSetup, trial_record};
+use marsnet_probes::TargetScenario;
+use marsnet_probes::delivery::Delivery;
+use marsnet_probes::mc::{McSetup, trial_record};
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
@@ -16,10 +16,10 @@ fn benches(c: &mut Criterion) {
     let mut sc = load::<TargetScenario>(&src, &[]).expect("loads").scenario;
     let models = sc.models().expect("models");
     let d = Delivery::new(&models).with_tolerances(sc.design.tolerances(&models.tolerances));
-    let design = marsnet_target::design::run(&d, &sc.design).expect("design");
+    let design = marsnet_probes::design::run(&d, &sc.design).expect("design");
     let setup = McSetup::new(&models, &design, &sc.mc).expect("setup");
     let nominal: Vec<LatLon> = setup
-        .fly(&marsnet_target::mc::Draws::nominal(setup.probes.len()))
+        .fly(&marsnet_probes::mc::Draws::nominal(setup.probes.len()))
         .unwrap_or_else(|_| panic!("nominal network"));
     let mut k = 0u64;
     c.bench_function("mc_one_trial_ensemble", |b| {
@@ -37,7 +37,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("mc_500_trials_2_threads_including_design", |b| {
         b.iter(|| {
             pool.install(|| {
-                marsnet_target::mc::run(&models, &sc, Shard::whole(), &quiet).expect("mc")
+                marsnet_probes::mc::run(&models, &sc, Shard::whole(), &quiet).expect("mc")
             })
         })
     });

@@ -4,8 +4,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use marsnet_atmosphere::{Atmosphere, DensityTable, RangePolicy};
 use marsnet_scenario::{Source, load};
-use marsnet_target::TargetScenario;
-use marsnet_target::delivery::Delivery;
+use marsnet_probes::TargetScenario;
+use marsnet_probes::delivery::Delivery;
 use std::hint::black_box;
 
 fn scenario() -> TargetScenario {
@@ -46,7 +46,7 @@ fn benches(c: &mut Criterion) {
         .build()
         .expect("pool");
     c.bench_function("target_sweep_default_1_thread", |b| {
-        b.iter(|| pool.install(|| marsnet_target::sweep::run(&models, &sc.sweep).expect("sweep")))
+        b.iter(|| pool.install(|| marsnet_probes::sweep::run(&models, &sc.sweep).expect("sweep")))
     });
 }
 

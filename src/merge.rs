@@ -10,8 +10,8 @@ use std::time::Instant;
 
 use anyhow::{Context, anyhow, bail};
 use marsnet_output::{OutputDir, RunInfo, sha256_hex};
-use marsnet_target::mc::record::from_csv;
-use marsnet_target::mc::results::NominalSite;
+use marsnet_probes::mc::record::from_csv;
+use marsnet_probes::mc::results::NominalSite;
 
 use crate::exit::Failure;
 use crate::ui::Ui;
@@ -46,8 +46,24 @@ fn load(dir: &Path) -> anyhow::Result<ShardDir> {
     })
 }
 
-/// Merge shard directories into `out`.
+/// Merge shard directories into `out`: the first shard's manifest names the study.
 pub fn run(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<(), Failure> {
+    if let Some(first) = dirs.first()
+        && first.join(marsnet_engine::MANIFEST_FILE).exists()
+    {
+        let m = marsnet_engine::read_manifest(first).map_err(crate::run::failure)?;
+        return match m.command.as_str() {
+            // ENGINE-MERGE-ARMS (each analysis adds its arm when it moves onto the engine)
+            other => Err(Failure::Input(anyhow!(
+                "merging `{other}` runs is not supported (only `target mc`, `tcm mc` and `link mc`)"
+            ))),
+        };
+    }
+    legacy_run(dirs, out, force, ui)
+}
+
+/// Shards written before the engine (results.shard in summary.json).
+fn legacy_run(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<(), Failure> {
     let started = Instant::now();
     let shards: Vec<ShardDir> = dirs
         .iter()

@@ -11,6 +11,7 @@ use serde::de::DeserializeOwned;
 
 use crate::cli::RunArgs;
 use crate::exit::Failure;
+use crate::ui::Ui;
 
 /// A run in progress: its scenario, output directory and clock.
 pub struct Run<T> {
@@ -138,4 +139,79 @@ pub fn mark_shard(results: &mut serde_json::Value, shard: marsnet_stats::Shard, 
             serde_json::json!({"index": shard.index, "count": shard.count, "total_trials": total}),
         );
     }
+}
+
+/// An engine error as a failure with its exit code (2 for bad input, 1 otherwise).
+pub fn failure(e: marsnet_engine::EngineError) -> Failure {
+    if e.is_input() {
+        Failure::Input(e.into())
+    } else {
+        Failure::Analysis(e.into())
+    }
+}
+
+/// What the shared run flags ask of the engine; `trials`, `seed` and `shard` are the Monte
+/// Carlo flags (`--trials`/`--samples`/`--cases`, `--seed`, `--shard`).
+pub fn request(
+    args: &RunArgs,
+    trials: Option<usize>,
+    seed: Option<u64>,
+    shard: Option<marsnet_stats::Shard>,
+) -> marsnet_engine::RunRequest {
+    use marsnet_engine::ScenarioChoice;
+    marsnet_engine::RunRequest {
+        scenario: match (&args.config, &args.scenario) {
+            (Some(p), _) => ScenarioChoice::File(p.clone()),
+            (None, Some(n)) => ScenarioChoice::Embedded(n.clone()),
+            (None, None) => ScenarioChoice::Default,
+        },
+        overrides: args.overrides.clone(),
+        out: args.out.clone(),
+        force: args.force,
+        trials: trials.map(|t| t as u64),
+        seed,
+        shard,
+    }
+}
+
+/// Print the report on stdout; a closed pipe (`marsnet ... | head`) ends quietly.
+fn print_report(text: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure::Analysis(
+            anyhow::Error::from(e).context("writing the report to stdout"),
+        )),
+    }
+}
+
+fn finished(f: &marsnet_engine::Finished, ui: &Ui) -> Result<(), Failure> {
+    print_report(&f.report)?;
+    ui.note(format!("wrote {}", f.dir.display()));
+    ui.report_files(&f.dir);
+    Ok(())
+}
+
+/// Run `study` through the engine, then print its report (the outputs are committed first).
+pub fn execute<S: marsnet_engine::Study>(
+    study: &S,
+    req: &marsnet_engine::RunRequest,
+    ui: &Ui,
+) -> Result<(), Failure> {
+    let f = marsnet_engine::run(study, req, &ui.engine()).map_err(failure)?;
+    finished(&f, ui)
+}
+
+/// Merge the shard folders of a `study` run, then print its report.
+pub fn merged<S: marsnet_engine::Study>(
+    study: &S,
+    dirs: &[PathBuf],
+    out: &std::path::Path,
+    force: bool,
+    ui: &Ui,
+) -> Result<(), Failure> {
+    let f = marsnet_engine::merge(study, dirs, out, force, &ui.engine()).map_err(failure)?;
+    finished(&f, ui)
 }

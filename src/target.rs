@@ -1,10 +1,10 @@
-//! `marsnet target ...`: glue between the CLI and the `marsnet-target` library.
+//! `marsnet target ...`: glue between the CLI and the `marsnet-probes` library.
 
 use marsnet_output::csv::Cell;
 use marsnet_output::{CsvTable, TextTable};
-use marsnet_target::TargetScenario;
-use marsnet_target::design::{self, DesignReport};
-use marsnet_target::sweep::{self, SweepResult};
+use marsnet_probes::TargetScenario;
+use marsnet_probes::design::{self, DesignReport};
+use marsnet_probes::sweep::{self, SweepResult};
 
 use crate::cli::{McArgs, RunArgs, TargetCommand};
 use crate::exit::Failure;
@@ -42,7 +42,7 @@ fn sweep_cmd(args: &RunArgs, ui: &Ui) -> Result<(), Failure> {
         .first()
         .map(|r| (r.case.separation_days, r.case.vj_cm_s))
         .unwrap_or((1.0, 10.0));
-    marsnet_target::foxglove_log::write_sweep(&mut log, &models, &result, days, cm_s)
+    marsnet_probes::foxglove_log::write_sweep(&mut log, &models, &result, days, cm_s)
         .map_err(anyhow::Error::from)?;
     log.finish().map_err(anyhow::Error::from)?;
     crate::plots::target::sweep(
@@ -167,9 +167,9 @@ fn design_cmd(args: &RunArgs, ui: &Ui) -> Result<(), Failure> {
     out.write_csv("fig6_curves.csv", &curves_csv(&report))
         .map_err(anyhow::Error::from)?;
     let mut log = run.open_mcap(None)?;
-    let dd = marsnet_target::delivery::Delivery::new(&models)
+    let dd = marsnet_probes::delivery::Delivery::new(&models)
         .with_tolerances(cfg.tolerances(&models.tolerances));
-    marsnet_target::foxglove_log::write_design(&mut log, &dd, &report.network)
+    marsnet_probes::foxglove_log::write_design(&mut log, &dd, &report.network)
         .map_err(anyhow::Error::from)?;
     log.finish().map_err(anyhow::Error::from)?;
     crate::plots::target::design(
@@ -450,7 +450,7 @@ fn mc_cmd(args: &McArgs, ui: &Ui) -> Result<(), Failure> {
         enabled: !ui.quiet,
         label: "trials".into(),
     };
-    let mc = marsnet_target::mc::run(&models, sc, shard, &progress)
+    let mc = marsnet_probes::mc::run(&models, sc, shard, &progress)
         .map_err(|e| Failure::Analysis(e.into()))?;
     let network = serde_json::to_value(&mc.design).map_err(anyhow::Error::from)?;
     let mut results = mc_results_json(&mc.nominal, &mc.records, &network)?;
@@ -458,9 +458,9 @@ fn mc_cmd(args: &McArgs, ui: &Ui) -> Result<(), Failure> {
     write_mc_files(&run.out, &mc.probes, &mc.nominal, &mc.records).map_err(anyhow::Error::from)?;
     let seed = sc.mc.seed;
     let mut log = run.open_mcap(Some(seed))?;
-    let dd = marsnet_target::delivery::Delivery::new(&models)
+    let dd = marsnet_probes::delivery::Delivery::new(&models)
         .with_tolerances(sc.design.tolerances(&models.tolerances));
-    marsnet_target::foxglove_log::write_mc(&mut log, &dd, &mc).map_err(anyhow::Error::from)?;
+    marsnet_probes::foxglove_log::write_mc(&mut log, &dd, &mc).map_err(anyhow::Error::from)?;
     log.finish().map_err(anyhow::Error::from)?;
     crate::plots::target::mc(&run.out.path().join("plots"), &mc).map_err(anyhow::Error::from)?;
     print!("{}", mc_text(&results, seed));
@@ -484,11 +484,11 @@ fn mc_cmd(args: &McArgs, ui: &Ui) -> Result<(), Failure> {
 
 /// The `results` of `target mc` (shared with `marsnet merge`).
 pub fn mc_results_json(
-    nominal: &[marsnet_target::mc::results::NominalSite],
-    records: &[marsnet_target::mc::TrialRecord],
+    nominal: &[marsnet_probes::mc::results::NominalSite],
+    records: &[marsnet_probes::mc::TrialRecord],
     network: &serde_json::Value,
 ) -> anyhow::Result<serde_json::Value> {
-    let mut v = serde_json::to_value(marsnet_target::mc::results(nominal, records))?;
+    let mut v = serde_json::to_value(marsnet_probes::mc::results(nominal, records))?;
     if let Some(obj) = v.as_object_mut() {
         obj.insert("network".into(), network.clone());
     }
@@ -499,12 +499,12 @@ pub fn mc_results_json(
 pub fn write_mc_files(
     out: &marsnet_output::OutputDir,
     probes: &[String],
-    nominal: &[marsnet_target::mc::results::NominalSite],
-    records: &[marsnet_target::mc::TrialRecord],
+    nominal: &[marsnet_probes::mc::results::NominalSite],
+    records: &[marsnet_probes::mc::TrialRecord],
 ) -> Result<(), marsnet_output::OutputError> {
     out.write_bytes(
         "trials.csv",
-        marsnet_target::mc::record::to_csv(probes, records).as_bytes(),
+        marsnet_probes::mc::record::to_csv(probes, records).as_bytes(),
     )?;
     let mut t = CsvTable::new(["probe", "lat_deg", "lon_deg"]);
     for s in nominal {
@@ -562,7 +562,7 @@ pub fn mc_text(results: &serde_json::Value, seed: u64) -> String {
     s
 }
 
-fn decomposition_text(d: &marsnet_target::mc::decompose::Decomposition) -> String {
+fn decomposition_text(d: &marsnet_probes::mc::decompose::Decomposition) -> String {
     let mut t = TextTable::new(
         format!(
             "Which dispersion drives the network error: {} samples per run (Sobol on {}); all sources: sigma(center) {:.3} km, sigma(shape) {:.3} km",
@@ -596,7 +596,7 @@ fn decomposition_text(d: &marsnet_target::mc::decompose::Decomposition) -> Strin
     t.to_string()
 }
 
-fn decomposition_csv(d: &marsnet_target::mc::decompose::Decomposition) -> CsvTable {
+fn decomposition_csv(d: &marsnet_probes::mc::decompose::Decomposition) -> CsvTable {
     let mut t = CsvTable::new([
         "source",
         "oat_center_sigma_km",

@@ -10,6 +10,14 @@ pub struct Ui {
 }
 
 impl Ui {
+    /// The engine's view of the same flags.
+    pub fn engine(&self) -> marsnet_engine::Ui {
+        marsnet_engine::Ui {
+            quiet: self.quiet,
+            verbose: self.verbose,
+        }
+    }
+
     /// A short note (suppressed by --quiet).
     pub fn note(&self, msg: impl AsRef<str>) {
         if !self.quiet {

@@ -13,7 +13,7 @@
 mod common;
 
 use marsnet_dynamics::sphere::{LatLon, distance_m};
-use marsnet_target::sweep;
+use marsnet_probes::sweep;
 
 const REFERENCE: &str = include_str!("../scripts/crosscheck/sweep_reference.json");
 
@@ -33,7 +33,7 @@ fn crosscheck_python_dop853_tight_tolerances_sites_within_5_cm() {
     compare(sc, 0.05);
 }
 
-fn compare(sc: marsnet_target::TargetScenario, tol_m: f64) {
+fn compare(sc: marsnet_probes::TargetScenario, tol_m: f64) {
     let reference: serde_json::Value = serde_json::from_str(REFERENCE).expect("reference JSON");
     let models = sc.models().expect("models");
     let result = sweep::run(&models, &sc.sweep).expect("sweep");

@@ -7,7 +7,7 @@ use marsnet_dynamics::eom::{planet_relative_from_spherical, spherical_from_plane
 use marsnet_dynamics::integrator::{Direction, Event, Options, integrate};
 use marsnet_dynamics::sphere::{LatLon, distance_m};
 use marsnet_dynamics::{PlanetRelative, SphericalEom, Vehicle};
-use marsnet_target::delivery::{Delivery, Outcome};
+use marsnet_probes::delivery::{Delivery, Outcome};
 use nalgebra::Vector6;
 
 fn spherical_landing(

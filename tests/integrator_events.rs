@@ -5,7 +5,7 @@ mod common;
 use marsnet_dynamics::CartesianEom;
 use marsnet_dynamics::integrator::{DenseSegment, Direction, Event, integrate};
 use marsnet_dynamics::trajectory::{Landing, fly_to_surface_with, propagate_to};
-use marsnet_target::delivery::Delivery;
+use marsnet_probes::delivery::Delivery;
 use nalgebra::Vector6;
 
 #[test]

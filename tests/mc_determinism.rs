@@ -4,7 +4,7 @@
 mod common;
 
 use marsnet_stats::{ProgressOptions, Shard};
-use marsnet_target::mc;
+use marsnet_probes::mc;
 
 fn quiet() -> ProgressOptions {
     ProgressOptions {
@@ -66,7 +66,7 @@ fn nominal_trial_has_zero_errors_and_records_round_trip_exactly() {
     zero.mc.speed_3sigma_m_s = 0.0;
     zero.mc.beta_uniform_fraction = 0.0;
     zero.mc.vj_uniform_fraction = 0.0;
-    zero.mc.atmosphere = marsnet_target::scenario::AtmosphereDispersion::None;
+    zero.mc.atmosphere = marsnet_probes::scenario::AtmosphereDispersion::None;
     zero.mc.trials = 2;
     let z = mc::run(&models, &zero, Shard::whole(), &quiet()).expect("runs");
     for r in &z.records {

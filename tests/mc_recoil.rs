@@ -6,9 +6,9 @@ mod common;
 
 use marsnet_dynamics::sphere::{LatLon, distance_m};
 use marsnet_stats::{ProgressOptions, Shard};
-use marsnet_target::mc;
+use marsnet_probes::mc;
 
-fn sites(sc: &marsnet_target::TargetScenario) -> (Vec<String>, Vec<Vec<[f64; 2]>>) {
+fn sites(sc: &marsnet_probes::TargetScenario) -> (Vec<String>, Vec<Vec<[f64; 2]>>) {
     let models = sc.models().expect("models");
     let run = mc::run(&models, sc, Shard::whole(), &ProgressOptions::default()).expect("mc");
     (

@@ -108,10 +108,10 @@ fn mcap_target_mc_reads_back_with_crcs_and_matches_summary_and_csv() {
     )
     .expect("json");
     let csv = std::fs::read_to_string(tmp.path().join("a/trials.csv")).expect("csv");
-    let (probes, records) = marsnet_target::mc::record::from_csv(&csv, "trials.csv").expect("csv");
+    let (probes, records) = marsnet_probes::mc::record::from_csv(&csv, "trials.csv").expect("csv");
     let ok = records
         .iter()
-        .filter(|r| r.status == marsnet_target::mc::TrialStatus::Ok)
+        .filter(|r| r.status == marsnet_probes::mc::TrialStatus::Ok)
         .count();
 
     let s = mcap::Summary::read(&bytes)
@@ -219,7 +219,7 @@ fn mcap_target_mc_reads_back_with_crcs_and_matches_summary_and_csv() {
     let mut k = 0;
     for r in records
         .iter()
-        .filter(|r| r.status == marsnet_target::mc::TrialStatus::Ok)
+        .filter(|r| r.status == marsnet_probes::mc::TrialStatus::Ok)
     {
         for (p, site) in probes.iter().zip(&r.sites_deg) {
             let (t, f) = &fixes[k];

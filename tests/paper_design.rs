@@ -4,10 +4,10 @@
 mod common;
 
 use marsnet_dynamics::sphere::{LatLon, distance_m};
-use marsnet_target::delivery::Delivery;
-use marsnet_target::design;
-use marsnet_target::targeting::{Differencing, Jacobian};
-use marsnet_target::{Models, TargetError, TargetScenario, demo, linearity};
+use marsnet_probes::delivery::Delivery;
+use marsnet_probes::design;
+use marsnet_probes::targeting::{Differencing, Jacobian};
+use marsnet_probes::{Models, TargetError, TargetScenario, demo, linearity};
 
 /// The delivery problem as `target design` runs it (design tolerances).
 fn design_delivery<'m>(models: &'m Models, sc: &TargetScenario) -> Delivery<'m> {

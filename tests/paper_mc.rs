@@ -6,7 +6,7 @@
 mod common;
 
 use marsnet_stats::{ProgressOptions, Shard};
-use marsnet_target::mc;
+use marsnet_probes::mc;
 
 /// Full default run (`marsnet target mc`, 5000 trials, seed 1): mean and σ (= 3σ/3) of the
 /// center and shape errors, km.

@@ -4,7 +4,7 @@
 
 mod common;
 
-use marsnet_target::sweep;
+use marsnet_probes::sweep;
 
 /// (Vj cm/s, min km, max km) — Table 1, separation E-1 day.
 const TABLE1_E1: [(f64, f64, f64); 8] = [

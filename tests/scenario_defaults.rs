@@ -4,7 +4,7 @@
 
 mod common;
 
-use marsnet_target::TargetScenario;
+use marsnet_probes::TargetScenario;
 
 #[test]
 fn embedded_cerberus_network_equals_code_defaults() {

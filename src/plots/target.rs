@@ -6,9 +6,9 @@ use super::{render, render_histogram, star};
 use marsnet_output::plot::{
     Aspect, Chart, HistogramChart, Marker, PlotError, RefLine, Rgb, Series, SeriesStyle,
 };
-use marsnet_target::design::DesignReport;
-use marsnet_target::mc::McRun;
-use marsnet_target::sweep::{SWEEP_PROBES, SweepResult};
+use marsnet_probes::design::DesignReport;
+use marsnet_probes::mc::McRun;
+use marsnet_probes::sweep::{SWEEP_PROBES, SweepResult};
 
 fn map(title: &str, lat0: f64, series: Vec<Series>) -> Chart {
     Chart {
@@ -39,8 +39,8 @@ pub fn sweep(
         Marker::Cross,
     ];
     let figure = |title: &str,
-                  filter: &dyn Fn(&marsnet_target::sweep::SweepRow) -> bool,
-                  label: &dyn Fn(&marsnet_target::sweep::SweepRow) -> String| {
+                  filter: &dyn Fn(&marsnet_probes::sweep::SweepRow) -> bool,
+                  label: &dyn Fn(&marsnet_probes::sweep::SweepRow) -> String| {
         // The central site first, so the probes' sites are drawn over it.
         let mut series = vec![nominal.clone()];
         for (k, row) in r.rows.iter().filter(|r| filter(r)).enumerate() {
@@ -162,7 +162,7 @@ pub fn design(dir: &Path, r: &DesignReport, common_speed: f64) -> Result<(), Plo
     )?;
     // Fig. 4: error and |Vj| vs offset.
     let pts = |dir_name: &str,
-               f: fn(&marsnet_target::linearity::LinearityPoint) -> f64|
+               f: fn(&marsnet_probes::linearity::LinearityPoint) -> f64|
      -> Vec<(f64, f64)> {
         r.linearity
             .iter()
@@ -284,7 +284,7 @@ pub fn mc(dir: &Path, run: &McRun) -> Result<(), PlotError> {
     let ok: Vec<_> = run
         .records
         .iter()
-        .filter(|r| r.status == marsnet_target::mc::TrialStatus::Ok)
+        .filter(|r| r.status == marsnet_probes::mc::TrialStatus::Ok)
         .collect();
     let mut series: Vec<Series> = run
         .probes
@@ -359,13 +359,13 @@ pub fn mc(dir: &Path, run: &McRun) -> Result<(), PlotError> {
         (
             "hist_center_error",
             "center error, km",
-            (|r: &marsnet_target::mc::TrialRecord| r.center_error_km)
-                as fn(&marsnet_target::mc::TrialRecord) -> f64,
+            (|r: &marsnet_probes::mc::TrialRecord| r.center_error_km)
+                as fn(&marsnet_probes::mc::TrialRecord) -> f64,
         ),
         (
             "hist_shape_error",
             "shape error, km",
-            |r: &marsnet_target::mc::TrialRecord| r.shape_error_km,
+            |r: &marsnet_probes::mc::TrialRecord| r.shape_error_km,
         ),
     ] {
         let values: Vec<f64> = ok.iter().map(|r| f(r)).collect();

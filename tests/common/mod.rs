@@ -3,7 +3,7 @@
 
 use marsnet_dynamics::ephemeris::Body;
 use marsnet_scenario::{Source, load};
-use marsnet_target::TargetScenario;
+use marsnet_probes::TargetScenario;
 use nalgebra::Vector3;
 
 /// The embedded default `target` scenario, loaded as the CLI loads it.

@@ -1,0 +1,55 @@
+//! What the command line asks of a run.
+
+use std::path::PathBuf;
+
+use marsnet_scenario::Override;
+use marsnet_stats::Shard;
+
+/// Which scenario a run takes.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub enum ScenarioChoice {
+    /// The command's own embedded default (the paper's case).
+    #[default]
+    Default,
+    /// An embedded scenario by name (`--scenario NAME`).
+    Embedded(String),
+    /// A scenario file (`--config FILE`).
+    File(PathBuf),
+}
+
+/// A run as the command line asks for it.
+#[derive(Debug, Clone, Default)]
+pub struct RunRequest {
+    /// The scenario.
+    pub scenario: ScenarioChoice,
+    /// `--set` overrides, in order.
+    pub overrides: Vec<Override>,
+    /// `--out` (default `marsnet-out/<command>-<subcommand>`, with `-shard-K-of-N` for a shard).
+    pub out: Option<PathBuf>,
+    /// `--force`.
+    pub force: bool,
+    /// `--trials` / `--samples` / `--cases`.
+    pub trials: Option<u64>,
+    /// `--seed`.
+    pub seed: Option<u64>,
+    /// `--shard K/N`.
+    pub shard: Option<Shard>,
+}
+
+/// What the user asked to see on stderr.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Ui {
+    /// `--quiet`: no notes, no progress bars.
+    pub quiet: bool,
+    /// `-v`: more detail.
+    pub verbose: bool,
+}
+
+impl Ui {
+    /// A short note on stderr (suppressed by `--quiet`).
+    pub fn note(&self, msg: impl AsRef<str>) {
+        if !self.quiet {
+            eprintln!("{}", msg.as_ref());
+        }
+    }
+}

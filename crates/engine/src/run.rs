@@ -1,0 +1,248 @@
+//! The driver: one run of a [`Study`] (unsharded or one shard), and the commit step shared
+//! with [`crate::merge`].
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use marsnet_output::{McapLog, OutputDir, RunInfo, RunMetadata, sha256_hex};
+use marsnet_scenario::{Override, Source, embedded_for, load};
+use marsnet_stats::{Shard, run_trials};
+
+use crate::error::EngineError;
+use crate::manifest::{MANIFEST_FILE, MANIFEST_FORMAT, ShardManifest};
+use crate::outputs::Outputs;
+use crate::records::{self, RECORDS_FILE};
+use crate::request::{RunRequest, ScenarioChoice, Ui};
+use crate::study::{Context, Study, StudyInfo};
+
+/// A committed run.
+#[derive(Debug, Clone)]
+pub struct Finished {
+    /// The output folder, in place.
+    pub dir: PathBuf,
+    /// The human report for stdout (printed by the caller, after the commit).
+    pub report: String,
+}
+
+/// `--trials N` and `--seed S` as scenario overrides, so they enter config.toml and its hash.
+fn overrides(info: &StudyInfo, req: &RunRequest) -> Result<Vec<Override>, EngineError> {
+    let mut all = req.overrides.clone();
+    let flags = [(req.trials, "trials"), (req.seed, "seed")];
+    match info.trials {
+        Some(keys) => {
+            for (value, key) in [(req.trials, keys.count_key), (req.seed, keys.seed_key)] {
+                if let Some(v) = value {
+                    all.push(
+                        format!("{key}={v}")
+                            .parse()
+                            .map_err(|e: String| EngineError::Usage(e))?,
+                    );
+                }
+            }
+        }
+        None => {
+            if let Some((_, flag)) = flags.iter().find(|(v, _)| v.is_some()) {
+                return Err(EngineError::Usage(format!(
+                    "`{}` has no trials: --{flag} does not apply",
+                    info.name()
+                )));
+            }
+            if req.shard.is_some() {
+                return Err(EngineError::Usage(format!(
+                    "`{}` has no trials: --shard does not apply",
+                    info.name()
+                )));
+            }
+        }
+    }
+    Ok(all)
+}
+
+fn source(info: &StudyInfo, choice: &ScenarioChoice) -> Result<Source, EngineError> {
+    Ok(match choice {
+        ScenarioChoice::File(path) => Source::from_path(path)?,
+        ScenarioChoice::Embedded(name) => Source::embedded(name, info.command)?,
+        ScenarioChoice::Default => {
+            let name = embedded_for(info.command).map_or(info.command, |e| e.name);
+            Source::embedded(name, info.command)?
+        }
+    })
+}
+
+fn study_error(info: &StudyInfo) -> impl Fn(crate::StudyError) -> EngineError + '_ {
+    move |source| EngineError::Study {
+        command: info.name(),
+        source,
+    }
+}
+
+/// Run `study` as `req` asks: load the scenario, design, run the trials of the shard, form the
+/// results, write every output into a staged folder and commit it.
+///
+/// # Errors
+/// [`EngineError`]; [`EngineError::is_input`] tells a bad input (exit 2) from a failed
+/// analysis (exit 1). Nothing is left at `--out` on failure.
+pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, EngineError> {
+    let info = study.info();
+    let loaded = load::<S::Scenario>(&source(&info, &req.scenario)?, &overrides(&info, req)?)?;
+    let sc = &loaded.scenario;
+    let plan = study.plan(sc);
+    let shard = req.shard.unwrap_or_else(Shard::whole);
+    let out_path = req.out.clone().unwrap_or_else(|| {
+        let base = format!("marsnet-out/{}-{}", info.command, info.subcommand);
+        if shard == Shard::whole() {
+            PathBuf::from(base)
+        } else {
+            PathBuf::from(format!("{base}-shard-{}-of-{}", shard.index, shard.count))
+        }
+    });
+    let indices = match plan {
+        Some(p) => {
+            let idx = shard.trials(p.trials);
+            if idx.is_empty() {
+                return Err(EngineError::Usage(format!(
+                    "shard {shard} of {} {} holds none",
+                    p.trials,
+                    info.trials.map_or("trials", |k| k.label)
+                )));
+            }
+            idx
+        }
+        None => Vec::new(),
+    };
+    let out = OutputDir::create(&out_path, req.force)?;
+    ui.note(study.announce(sc, &loaded.name, shard));
+    let started = Instant::now();
+    let ctx = Context {
+        shard,
+        progress: !ui.quiet,
+    };
+    let design = study.design(sc, &ctx).map_err(study_error(&info))?;
+    let records = match plan {
+        Some(p) => {
+            let label = info.trials.map_or("trials", |k| k.label);
+            run_trials(&indices, &ctx.progress(label), |i| {
+                study.trial(sc, &design, p.seed, i)
+            })
+            .map_err(study_error(&info))?
+        }
+        None => Vec::new(),
+    };
+    let results = study
+        .results(sc, &design, &records)
+        .map_err(study_error(&info))?;
+    let shard_part = match plan {
+        Some(p) if shard != Shard::whole() => Some(ShardPart {
+            shard,
+            total: p.trials,
+            indices: &indices,
+        }),
+        _ => None,
+    };
+    commit(
+        study,
+        Staged {
+            out,
+            command: info.name(),
+            scenario: loaded.name.clone(),
+            config: loaded.resolved_toml.as_bytes(),
+            seed: plan.map(|p| p.seed),
+            started,
+        },
+        sc,
+        &design,
+        &results,
+        &records,
+        shard_part,
+    )
+}
+
+/// A staged output folder and the run header.
+pub(crate) struct Staged<'a> {
+    pub out: OutputDir,
+    pub command: String,
+    pub scenario: String,
+    pub config: &'a [u8],
+    pub seed: Option<u64>,
+    pub started: Instant,
+}
+
+/// What a shard adds to its folder.
+pub(crate) struct ShardPart<'a> {
+    pub shard: Shard,
+    pub total: u64,
+    pub indices: &'a [u64],
+}
+
+/// Write the study's files, run.mcap, config.toml, summary.json (and a shard's manifest and
+/// records), commit the folder, then form the report.
+pub(crate) fn commit<S: Study>(
+    study: &S,
+    staged: Staged<'_>,
+    sc: &S::Scenario,
+    design: &S::Design,
+    results: &S::Results,
+    records: &[S::Record],
+    shard: Option<ShardPart<'_>>,
+) -> Result<Finished, EngineError> {
+    let Staged {
+        out,
+        command,
+        scenario,
+        config,
+        seed,
+        started,
+    } = staged;
+    let config_sha256 = sha256_hex(config);
+    let meta = RunMetadata {
+        version: crate::VERSION.to_string(),
+        command: command.clone(),
+        seed,
+        argv: std::env::args().collect(),
+        config_sha256: config_sha256.clone(),
+    };
+    let mut log = McapLog::create(&out.path().join("run.mcap"), &meta, config)?;
+    study
+        .write(sc, design, results, records, &mut Outputs::new(&out, &mut log))
+        .map_err(|source| EngineError::Study {
+            command: command.clone(),
+            source,
+        })?;
+    log.finish()?;
+    out.write_bytes("config.toml", config)?;
+    if let Some(part) = shard {
+        let bytes = records::encode(part.indices, records).map_err(|e| EngineError::Study {
+            command: command.clone(),
+            source: crate::StudyError::output(e),
+        })?;
+        out.write_bytes(RECORDS_FILE, &bytes)?;
+        let manifest = ShardManifest {
+            format: MANIFEST_FORMAT,
+            command: command.clone(),
+            marsnet_version: crate::VERSION.to_string(),
+            scenario: scenario.clone(),
+            config_sha256: config_sha256.clone(),
+            seed: seed.unwrap_or_default(),
+            shard: part.shard,
+            total_trials: part.total,
+            records: records.len() as u64,
+            records_file: RECORDS_FILE.to_string(),
+            records_sha256: sha256_hex(&bytes),
+        };
+        out.write_json(MANIFEST_FILE, &manifest)?;
+    }
+    let info = RunInfo {
+        marsnet_version: crate::VERSION.to_string(),
+        command,
+        scenario,
+        config_sha256,
+        seed,
+        threads: rayon::current_num_threads(),
+        wall_s: started.elapsed().as_secs_f64(),
+    };
+    let summary = info.summary(results).map_err(EngineError::Summary)?;
+    out.write_json("summary.json", &summary)?;
+    let report = study.report(sc, results);
+    let dir = out.commit()?;
+    Ok(Finished { dir, report })
+}

@@ -1,0 +1,228 @@
+//! A fourth analysis in one file: a 1-D ballistic drop with a dispersed drag coefficient. It
+//! gets its shards, merge, summary.json, CSV and run.mcap from the engine alone.
+//!
+//! Model (constant density ρ): m dv/dt = m g − ½ ρ C_d A v², v(0) = 0, so with the terminal
+//! speed v_t = √(2 m g / (ρ C_d A)) the fall from height h takes
+//! t = (v_t / g) · acosh(exp(g h / v_t²)) (integrate v = v_t tanh(g t / v_t)).
+
+use marsnet_engine::{
+    Context, Outputs, Plan, RunRequest, ScenarioChoice, Study, StudyError, StudyInfo, TrialKeys,
+    Ui, merge, run,
+};
+use marsnet_output::CsvTable;
+use marsnet_output::scene::log_message;
+use marsnet_scenario::{Invalid, Validate, check};
+use marsnet_stats::{Shard, Summary, TrialStream};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+struct Drop {
+    height_m: f64,
+    mass_kg: f64,
+    area_m2: f64,
+    density_kg_m3: f64,
+    cd: f64,
+    cd_sigma: f64,
+    trials: u64,
+    seed: u64,
+}
+
+impl Default for Drop {
+    fn default() -> Self {
+        Self {
+            height_m: 1000.0,
+            mass_kg: 10.0,
+            area_m2: 0.5,
+            density_kg_m3: 0.02,
+            cd: 1.2,
+            cd_sigma: 0.05,
+            trials: 60,
+            seed: 7,
+        }
+    }
+}
+
+impl Validate for Drop {
+    fn validate(&self) -> Vec<Invalid> {
+        let mut v = Vec::new();
+        for (k, x) in [
+            ("height_m", self.height_m),
+            ("mass_kg", self.mass_kg),
+            ("area_m2", self.area_m2),
+            ("density_kg_m3", self.density_kg_m3),
+            ("cd", self.cd),
+        ] {
+            check(&mut v, k, x, x > 0.0, "> 0");
+        }
+        v
+    }
+}
+
+const G: f64 = 3.711;
+
+fn fall_time_s(s: &Drop, cd: f64) -> f64 {
+    let vt = (2.0 * s.mass_kg * G / (s.density_kg_m3 * cd * s.area_m2)).sqrt();
+    vt / G * (G * s.height_m / (vt * vt)).exp().acosh()
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
+struct Record {
+    trial: u64,
+    cd: f64,
+    fall_s: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct Results {
+    nominal_fall_s: f64,
+    fall_s: Summary,
+}
+
+struct ToyDrop;
+
+impl Study for ToyDrop {
+    type Scenario = Drop;
+    type Design = f64;
+    type Record = Record;
+    type Results = Results;
+
+    fn info(&self) -> StudyInfo {
+        StudyInfo {
+            command: "toy",
+            subcommand: "mc",
+            trials: Some(TrialKeys {
+                label: "drops",
+                count_key: "trials",
+                seed_key: "seed",
+            }),
+        }
+    }
+    fn plan(&self, s: &Drop) -> Option<Plan> {
+        Some(Plan {
+            trials: s.trials,
+            seed: s.seed,
+        })
+    }
+    fn announce(&self, s: &Drop, name: &str, shard: Shard) -> String {
+        format!("toy mc: {name}, {} drops, shard {shard}", s.trials)
+    }
+    fn design(&self, s: &Drop, _: &Context) -> Result<f64, StudyError> {
+        Ok(fall_time_s(s, s.cd))
+    }
+    fn trial(&self, s: &Drop, _: &f64, seed: u64, i: u64) -> Result<Record, StudyError> {
+        let cd = TrialStream::new(seed, i).normal(s.cd, s.cd_sigma).max(0.1);
+        Ok(Record {
+            trial: i,
+            cd,
+            fall_s: fall_time_s(s, cd),
+        })
+    }
+    fn results(&self, _: &Drop, nominal: &f64, r: &[Record]) -> Result<Results, StudyError> {
+        let v: Vec<f64> = r.iter().map(|r| r.fall_s).collect();
+        Ok(Results {
+            nominal_fall_s: *nominal,
+            fall_s: Summary::from_values(&v).map_err(|e| StudyError::analysis("stats", e))?,
+        })
+    }
+    fn report(&self, _: &Drop, r: &Results) -> String {
+        format!("fall time {:.3} ± {:.3} s\n", r.fall_s.mean, r.fall_s.std_dev)
+    }
+    fn write(
+        &self,
+        _: &Drop,
+        _: &f64,
+        _: &Results,
+        records: &[Record],
+        out: &mut Outputs<'_>,
+    ) -> Result<(), StudyError> {
+        let mut t = CsvTable::new(["trial", "cd", "fall_s"]);
+        for r in records {
+            t.push(vec![(r.trial as i64).into(), r.cd.into(), r.fall_s.into()]);
+            let msg = log_message(r.trial * 1_000_000_000, true, format!("{}", r.fall_s));
+            out.mcap().write("/toy/drop", r.trial * 1_000_000_000, &msg)?;
+        }
+        Ok(out.csv("drops.csv", &t)?)
+    }
+}
+
+fn request(cfg: &std::path::Path, out: std::path::PathBuf, shard: Option<&str>) -> RunRequest {
+    RunRequest {
+        scenario: ScenarioChoice::File(cfg.to_path_buf()),
+        out: Some(out),
+        shard: shard.map(|s| s.parse().expect("shard")),
+        ..Default::default()
+    }
+}
+
+fn messages(path: &std::path::Path) -> Vec<(String, u64, Vec<u8>)> {
+    let bytes = std::fs::read(path).expect("read mcap");
+    mcap::MessageStream::new(&bytes)
+        .expect("mcap")
+        .map(|m| {
+            let m = m.expect("message");
+            (m.channel.topic.clone(), m.log_time, m.data.to_vec())
+        })
+        .collect()
+}
+
+#[test]
+fn toy_drop_three_shards_merge_to_the_unsharded_run() {
+    let tmp = tempfile::tempdir().expect("tmp");
+    let cfg = tmp.path().join("drop.toml");
+    std::fs::write(&cfg, "height_m = 800.0\ntrials = 61\n").expect("write");
+    let ui = Ui {
+        quiet: true,
+        verbose: false,
+    };
+    let whole = run(&ToyDrop, &request(&cfg, tmp.path().join("whole"), None), &ui).expect("run");
+    let shards: Vec<_> = (1..=3)
+        .map(|k| {
+            let dir = tmp.path().join(format!("s{k}"));
+            run(&ToyDrop, &request(&cfg, dir.clone(), Some(&format!("{k}/3"))), &ui)
+                .expect("shard");
+            dir
+        })
+        .collect();
+    let merged_dir = tmp.path().join("merged");
+    let merged = merge(&ToyDrop, &shards, &merged_dir, false, &ui).expect("merge");
+    assert_eq!(merged.report, whole.report);
+    let results = |d: &std::path::Path| {
+        let v: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(d.join("summary.json")).expect("summary"))
+                .expect("json");
+        (v["results"].clone(), v["seed"].clone(), v["config_sha256"].clone())
+    };
+    assert_eq!(results(&whole.dir), results(&merged_dir));
+    for f in ["drops.csv", "config.toml"] {
+        assert_eq!(
+            std::fs::read(whole.dir.join(f)).expect("whole"),
+            std::fs::read(merged_dir.join(f)).expect("merged"),
+            "{f} differs"
+        );
+    }
+    assert_eq!(messages(&whole.dir.join("run.mcap")).len(), 61);
+    assert_eq!(
+        messages(&whole.dir.join("run.mcap")),
+        messages(&merged_dir.join("run.mcap"))
+    );
+    // The analytic nominal: a drop without drag would take sqrt(2h/g); drag makes it longer.
+    let nominal = results(&whole.dir).0["nominal_fall_s"].as_f64().expect("nominal");
+    let vacuum = (2.0 * 800.0 / G).sqrt();
+    println!("nominal fall {nominal:.4} s, vacuum {vacuum:.4} s");
+    assert!(nominal > vacuum);
+
+    // Verified, not trusted: a changed record file, a missing shard, a wrong study.
+    let bytes = std::fs::read(shards[1].join("records.msgpack")).expect("records");
+    let mut edited = bytes.clone();
+    let last = edited.len() - 1;
+    edited[last] ^= 1;
+    std::fs::write(shards[1].join("records.msgpack"), &edited).expect("edit");
+    let e = merge(&ToyDrop, &shards, &tmp.path().join("m2"), false, &ui).expect_err("edited");
+    assert!(e.is_input() && e.to_string().contains("hash"), "{e}");
+    std::fs::write(shards[1].join("records.msgpack"), &bytes).expect("restore");
+    let e = merge(&ToyDrop, &shards[..2], &tmp.path().join("m3"), false, &ui).expect_err("missing");
+    assert!(e.to_string().contains("shard 3/3 is missing"), "{e}");
+    let e = merge(&ToyDrop, &shards, &shards[0], true, &ui).expect_err("into an input");
+    assert!(e.is_input(), "{e}");
+}
