@@ -142,6 +142,20 @@ pub struct Series {
 }
 
 impl Series {
+    /// Yellow star markers, e.g. for targets and aimpoints.
+    pub fn star(name: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            name: name.into(),
+            points,
+            style: SeriesStyle::Markers {
+                color: Rgb(240, 190, 0),
+                size: 9,
+                marker: Marker::Star,
+                filled: true,
+            },
+        }
+    }
+
     /// A solid 2-px line.
     pub fn line(name: impl Into<String>, points: Vec<(f64, f64)>, color: Rgb) -> Series {
         Series {
@@ -405,4 +419,25 @@ pub fn render_histogram(
 ) -> Result<Vec<PathBuf>, PlotError> {
     let figure = draw::prepare_histogram(h)?;
     draw::write_figure(&figure, dir, stem)
+}
+
+/// [`render`], but a chart with nothing to draw (e.g. a study switched off in the scenario) is
+/// skipped rather than failing the run.
+pub fn render_nonempty(chart: &Chart, dir: &Path, stem: &str) -> Result<(), PlotError> {
+    match render(chart, dir, stem) {
+        Ok(_) | Err(PlotError::NoData { .. }) => Ok(()),
+        Err(e) => Err(e),
+    }
+}
+
+/// [`render_histogram`], but a histogram with nothing to draw is skipped like an empty chart.
+pub fn render_histogram_nonempty(
+    h: &HistogramChart,
+    dir: &Path,
+    stem: &str,
+) -> Result<(), PlotError> {
+    match render_histogram(h, dir, stem) {
+        Ok(_) | Err(PlotError::NoData { .. }) => Ok(()),
+        Err(e) => Err(e),
+    }
 }
