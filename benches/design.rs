@@ -3,10 +3,10 @@
 //! refinement, Figs. 3–4). Spec target: the whole design ≤ 5 s wall on 2 cores.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use marsnet_scenario::{Source, load};
 use marsnet_probes::TargetScenario;
 use marsnet_probes::delivery::Delivery;
 use marsnet_probes::targeting::Jacobian;
+use marsnet_scenario::{Source, load};
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
@@ -33,7 +33,9 @@ fn benches(c: &mut Criterion) {
         .expect("pool");
     c.bench_function("target_design_default_2_threads", |b| {
         b.iter(|| {
-            pool2.install(|| marsnet_probes::design::report(&models, &sc.design).expect("design"))
+            pool2.install(|| {
+                marsnet_probes::design_report::report(&models, &sc.design).expect("design")
+            })
         })
     });
 }

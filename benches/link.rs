@@ -49,7 +49,7 @@ fn benches(c: &mut Criterion) {
         })
     });
     let d = design::run_with(&sc, &eph, entry).expect("design");
-    let setup = McSetup::new(&sc, &d, ep).expect("setup");
+    let setup = McSetup::new(&sc, d.clone(), eph.clone(), entry).expect("setup");
     let mut k = 0u64;
     c.bench_function("link_mc_one_case", |b| {
         b.iter(|| {
@@ -65,7 +65,11 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("link_mc");
     g.sample_size(10);
     g.bench_function("link_mc_900_cases", |b| {
-        b.iter(|| run_cases(&sc, &d, ep, black_box(&cases), &quiet).expect("mc"))
+        b.iter(|| {
+            // The set-up is part of the run, as before; it now owns its design and ephemeris.
+            let setup = McSetup::new(&sc, d.clone(), eph.clone(), entry).expect("setup");
+            run_cases(&setup, black_box(&cases), &quiet).expect("mc")
+        })
     });
     g.finish();
     let l = track.state_at(250.0).expect("state");

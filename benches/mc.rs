@@ -1,14 +1,17 @@
 //! `target mc` hot paths: one trial (atmosphere profile, 3 back-propagations, 6 flights) and a
-//! 500-trial run on 2 threads. The whole default run (5000 trials) is timed in the README with
+//! 500-trial run on 2 threads (the study's design step — models, network design, set-up,
+//! nominal network — then its trials, as the engine runs them, without writing outputs). The whole default run (5000 trials) is timed in the README with
 //! `/usr/bin/time` (spec target ≤ 5 s wall on 2 cores).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marsnet_dynamics::sphere::LatLon;
-use marsnet_scenario::{Source, load};
-use marsnet_stats::{ProgressOptions, Shard};
+use marsnet_engine::{Context, Study};
 use marsnet_probes::TargetScenario;
 use marsnet_probes::delivery::Delivery;
 use marsnet_probes::mc::{McSetup, trial_record};
+use marsnet_probes::study::Mc;
+use marsnet_scenario::{Source, load};
+use marsnet_stats::{ProgressOptions, Shard, run_trials};
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
@@ -17,7 +20,7 @@ fn benches(c: &mut Criterion) {
     let models = sc.models().expect("models");
     let d = Delivery::new(&models).with_tolerances(sc.design.tolerances(&models.tolerances));
     let design = marsnet_probes::design::run(&d, &sc.design).expect("design");
-    let setup = McSetup::new(&models, &design, &sc.mc).expect("setup");
+    let setup = McSetup::new(sc.models().expect("models"), &design, &sc.mc).expect("setup");
     let nominal: Vec<LatLon> = setup
         .fly(&marsnet_probes::mc::Draws::nominal(setup.probes.len()))
         .unwrap_or_else(|_| panic!("nominal network"));
@@ -37,7 +40,15 @@ fn benches(c: &mut Criterion) {
     c.bench_function("mc_500_trials_2_threads_including_design", |b| {
         b.iter(|| {
             pool.install(|| {
-                marsnet_probes::mc::run(&models, &sc, Shard::whole(), &quiet).expect("mc")
+                let ctx = Context {
+                    shard: Shard::whole(),
+                    progress: false,
+                };
+                let design = Mc.design(&sc, &ctx).expect("design");
+                run_trials(&(0..500).collect::<Vec<u64>>(), &quiet, |i| {
+                    Mc.trial(&sc, &design, sc.mc.seed, i)
+                })
+                .expect("mc")
             })
         })
     });

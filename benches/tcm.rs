@@ -6,16 +6,18 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use marsnet_scenario::{Source, load};
 use marsnet_stats::ProgressOptions;
+use marsnet_tcm::chain::Chain;
 use marsnet_tcm::design;
-use marsnet_tcm::mc::{self, chain::Chain};
+use marsnet_tcm::mc;
 use marsnet_tcm::scenario::TcmScenario;
+use marsnet_tcm::selection;
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
     let src = Source::embedded("phoenix-open", "tcm").expect("embedded");
     let sc = load::<TcmScenario>(&src, &[]).expect("loads").scenario;
     c.bench_function("tcm_design_phoenix_open", |b| {
-        b.iter(|| design::run(black_box(&sc)).expect("design"))
+        b.iter(|| selection::run(black_box(&sc)).expect("design"))
     });
     let (eph, launch, arrival) = design::ephemeris(&sc).expect("ephemeris");
     let d =

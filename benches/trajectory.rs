@@ -3,9 +3,9 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marsnet_atmosphere::{Atmosphere, DensityTable, RangePolicy};
-use marsnet_scenario::{Source, load};
 use marsnet_probes::TargetScenario;
 use marsnet_probes::delivery::Delivery;
+use marsnet_scenario::{Source, load};
 use std::hint::black_box;
 
 fn scenario() -> TargetScenario {

@@ -80,23 +80,6 @@ pub enum LinkCommand {
     Mc(LinkMcArgs),
 }
 
-/// `link mc` flags.
-#[derive(Debug, Args)]
-pub struct LinkMcArgs {
-    /// Scenario, overrides and output.
-    #[command(flatten)]
-    pub run: RunArgs,
-    /// Number of cases (same as --set mc.cases=N).
-    #[arg(long, value_name = "N")]
-    pub cases: Option<usize>,
-    /// Random seed (same as --set mc.seed=S).
-    #[arg(long, value_name = "S")]
-    pub seed: Option<u64>,
-    /// Run only shard K of N (cases i with i mod N = K-1); combine shards with `marsnet merge`.
-    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
-    pub shard: Option<marsnet_stats::Shard>,
-}
-
 /// `marsnet target` subcommands.
 #[derive(Debug, Subcommand)]
 pub enum TargetCommand {
@@ -108,7 +91,7 @@ pub enum TargetCommand {
     Design(RunArgs),
     /// Tables 3-4 / Fig. 8: Monte Carlo of the delivered network under atmosphere, entry,
     /// beta and jettison-speed dispersions; center and shape errors.
-    Mc(McArgs),
+    Mc(TargetMcArgs),
 }
 
 /// `marsnet tcm` subcommands.
@@ -124,6 +107,33 @@ pub enum TcmCommand {
     Mc(TcmMcArgs),
 }
 
+/// The Monte Carlo flags every `mc` subcommand shares (the trial count has the paper's word:
+/// `--trials`, `--samples`, `--cases`).
+#[derive(Debug, Args)]
+pub struct McFlags {
+    /// Random seed (same as --set mc.seed=S).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Run only shard K of N (trial indices i with i mod N = K-1); combine the shard folders
+    /// with `marsnet merge`.
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub shard: Option<marsnet_stats::Shard>,
+}
+
+/// `target mc` flags.
+#[derive(Debug, Args)]
+pub struct TargetMcArgs {
+    /// Scenario, overrides and output.
+    #[command(flatten)]
+    pub run: RunArgs,
+    /// Number of trials (same as --set mc.trials=N).
+    #[arg(long, value_name = "N")]
+    pub trials: Option<usize>,
+    /// Seed and shard.
+    #[command(flatten)]
+    pub mc: McFlags,
+}
+
 /// `tcm mc` flags.
 #[derive(Debug, Args)]
 pub struct TcmMcArgs {
@@ -133,29 +143,23 @@ pub struct TcmMcArgs {
     /// Number of samples (same as --set mc.samples=N).
     #[arg(long, value_name = "N")]
     pub samples: Option<usize>,
-    /// Random seed (same as --set mc.seed=S).
-    #[arg(long, value_name = "S")]
-    pub seed: Option<u64>,
-    /// Run only shard K of N (samples i with i mod N = K-1); combine shards with `marsnet merge`.
-    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
-    pub shard: Option<marsnet_stats::Shard>,
+    /// Seed and shard.
+    #[command(flatten)]
+    pub mc: McFlags,
 }
 
-/// `target mc` flags.
+/// `link mc` flags.
 #[derive(Debug, Args)]
-pub struct McArgs {
+pub struct LinkMcArgs {
     /// Scenario, overrides and output.
     #[command(flatten)]
     pub run: RunArgs,
-    /// Number of trials (same as --set mc.trials=N).
+    /// Number of cases (same as --set mc.cases=N).
     #[arg(long, value_name = "N")]
-    pub trials: Option<usize>,
-    /// Random seed (same as --set mc.seed=S).
-    #[arg(long, value_name = "S")]
-    pub seed: Option<u64>,
-    /// Run only shard K of N (trials i with i mod N = K-1); combine shards with `marsnet merge`.
-    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
-    pub shard: Option<marsnet_stats::Shard>,
+    pub cases: Option<usize>,
+    /// Seed and shard.
+    #[command(flatten)]
+    pub mc: McFlags,
 }
 
 fn parse_shard(s: &str) -> Result<marsnet_stats::Shard, String> {

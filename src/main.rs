@@ -2,14 +2,10 @@
 //! the library crates under `crates/`.
 
 mod cli;
+mod commands;
 mod exit;
-mod link;
-mod merge;
-mod plots;
 mod run;
 mod scenarios;
-mod target;
-mod tcm;
 mod ui;
 
 use clap::Parser;
@@ -42,10 +38,10 @@ fn run(cli: &Cli, ui: &ui::Ui) -> Result<(), Failure> {
             .map_err(|e| Failure::Input(anyhow::anyhow!("cannot start {n} worker threads: {e}")))?;
     }
     match &cli.command {
-        Command::Target(cmd) => target::run(cmd, ui),
-        Command::Tcm(cmd) => tcm::run(cmd, ui),
-        Command::Link(cmd) => link::run(cmd, ui),
+        Command::Target(cmd) => commands::target(cmd, ui),
+        Command::Tcm(cmd) => commands::tcm(cmd, ui),
+        Command::Link(cmd) => commands::link(cmd, ui),
         Command::Scenarios { action } => scenarios::run(action),
-        Command::Merge { dirs, out, force } => merge::run(dirs, out, *force, ui),
+        Command::Merge { dirs, out, force } => commands::merge(dirs, out, *force, ui),
     }
 }

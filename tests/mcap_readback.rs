@@ -84,6 +84,64 @@ fn decode_flat(schema_name: &str, schema: &[u8], data: &[u8]) -> HashMap<String,
     out
 }
 
+/// One row of `trials.csv`, read independently of the library (header names, not positions).
+struct TrialRow {
+    trial: u64,
+    ok: bool,
+    center_error_km: f64,
+    shape_error_km: f64,
+    max_separation_km: f64,
+    sites_deg: Vec<[f64; 2]>,
+}
+
+/// The probes (from the `lat_<probe>_deg` columns) and rows of `trials.csv`.
+fn read_trials_csv(text: &str) -> (Vec<String>, Vec<TrialRow>) {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|c| *c == name)
+            .unwrap_or_else(|| panic!("trials.csv lacks {name}"))
+    };
+    let probes: Vec<String> = header
+        .iter()
+        .filter_map(|c| c.strip_prefix("lat_").and_then(|c| c.strip_suffix("_deg")))
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|line| {
+            // The message (quoted, last) may hold commas: split off the other columns only.
+            let f: Vec<&str> = line.splitn(header.len(), ',').collect();
+            let num = |name: &str| -> f64 {
+                let v = f[col(name)];
+                if v.is_empty() {
+                    f64::NAN
+                } else {
+                    v.parse().expect("number")
+                }
+            };
+            let ok = f[col("status")] == "ok";
+            TrialRow {
+                trial: f[col("trial")].parse().expect("trial"),
+                ok,
+                center_error_km: num("center_error_km"),
+                shape_error_km: num("shape_error_km"),
+                max_separation_km: num("max_separation_km"),
+                sites_deg: if ok {
+                    probes
+                        .iter()
+                        .map(|p| [num(&format!("lat_{p}_deg")), num(&format!("lon_{p}_deg"))])
+                        .collect()
+                } else {
+                    Vec::new()
+                },
+            }
+        })
+        .collect();
+    (probes, rows)
+}
+
 #[test]
 fn mcap_target_mc_reads_back_with_crcs_and_matches_summary_and_csv() {
     // Two runs with the same command line (argv is recorded in the file) in two directories.
@@ -108,11 +166,8 @@ fn mcap_target_mc_reads_back_with_crcs_and_matches_summary_and_csv() {
     )
     .expect("json");
     let csv = std::fs::read_to_string(tmp.path().join("a/trials.csv")).expect("csv");
-    let (probes, records) = marsnet_probes::mc::record::from_csv(&csv, "trials.csv").expect("csv");
-    let ok = records
-        .iter()
-        .filter(|r| r.status == marsnet_probes::mc::TrialStatus::Ok)
-        .count();
+    let (probes, records) = read_trials_csv(&csv);
+    let ok = records.iter().filter(|r| r.ok).count();
 
     let s = mcap::Summary::read(&bytes)
         .expect("summary")
@@ -217,10 +272,7 @@ fn mcap_target_mc_reads_back_with_crcs_and_matches_summary_and_csv() {
         }
     }
     let mut k = 0;
-    for r in records
-        .iter()
-        .filter(|r| r.status == marsnet_probes::mc::TrialStatus::Ok)
-    {
+    for r in records.iter().filter(|r| r.ok) {
         for (p, site) in probes.iter().zip(&r.sites_deg) {
             let (t, f) = &fixes[k];
             k += 1;

@@ -4,13 +4,15 @@
 # and the list of plots, for a fixed seed. Runs into a fixed folder so that argv (stored in
 # run.mcap's metadata) is the same before and after a change.
 #   scripts/refactor/hashes.sh BIN OUTFILE
+# ARGV0=/path/of/the/baseline/binary runs BIN under that name, so that run.mcap's argv matches
+# a baseline made with another binary path.
 set -euo pipefail
 bin="$1"; outfile="$2"
 work=/tmp/marsnet-hashrun
 rm -rf "$work"; mkdir -p "$work"
 run() { # name, args...
   local name="$1"; shift
-  "$bin" -q --threads 2 "$@" --out "$work/$name" >/dev/null
+  (exec -a "${ARGV0:-$bin}" "$bin" -q --threads 2 "$@" --out "$work/$name" >/dev/null)
 }
 run target-sweep target sweep
 run target-design target design

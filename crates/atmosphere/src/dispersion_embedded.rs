@@ -73,8 +73,11 @@ impl KlModel {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
+    use crate::embedded::MARSGRAM2010_NOMINAL;
     use crate::kl::KlBasis;
-    use crate::{Atmosphere, DensityTable, MARSGRAM2010_NOMINAL, RangePolicy};
+    use crate::model::Atmosphere;
+    use crate::policy::RangePolicy;
+    use crate::table::DensityTable;
 
     /// Modes the shipped model keeps (variance fraction 0.99, correlation basis).
     const SHIPPED_MODES: usize = 94;

@@ -7,6 +7,7 @@
 //!   origin in error messages is `embedded:<name>`.
 
 use crate::error::AtmosphereError;
+use crate::format::TableFormat;
 use crate::policy::RangePolicy;
 use crate::table::DensityTable;
 
@@ -38,14 +39,14 @@ impl DensityTable {
     /// An embedded table by name (see [`embedded_names`]).
     pub fn embedded(name: &str, policy: RangePolicy) -> Result<Self, AtmosphereError> {
         let text = embedded_csv(name)?;
-        Self::from_csv_str(text, &format!("embedded:{name}"), policy)
+        Self::from_text(text, &format!("embedded:{name}"), TableFormat::Csv, policy)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Atmosphere;
+    use crate::model::Atmosphere;
 
     #[test]
     fn marsgram_nominal_has_the_expected_shape() {

@@ -27,6 +27,7 @@
 use crate::error::AtmosphereError;
 use crate::grid::Grid;
 use crate::interp::interpolate_hold;
+use crate::rows::Rows;
 use crate::table::DensityTable;
 
 /// Origin name used for ensembles built from in-memory vectors.
@@ -64,17 +65,24 @@ impl PerturbationEnsemble {
             }
             flat.extend_from_slice(values);
         }
-        Self::build(IN_MEMORY_ENSEMBLE_ORIGIN, altitudes_m, flat, count)
+        Self::build(
+            &Rows::in_memory(IN_MEMORY_ENSEMBLE_ORIGIN),
+            altitudes_m,
+            flat,
+            count,
+        )
     }
 
     /// Validating constructor shared by all readers; `log_ratios` is profile-major with
-    /// `profiles · altitudes_m.len()` entries.
+    /// `profiles · altitudes_m.len()` entries. Errors name rows by `rows` (file lines or
+    /// indices).
     pub(crate) fn build(
-        origin: &str,
+        rows: &Rows<'_>,
         altitudes_m: Vec<f64>,
         log_ratios: Vec<f64>,
         profiles: usize,
     ) -> Result<Self, AtmosphereError> {
+        let origin = rows.origin;
         let n = altitudes_m.len();
         if n < 2 {
             return Err(AtmosphereError::TooFewRows {
@@ -93,26 +101,19 @@ impl PerturbationEnsemble {
         debug_assert_eq!(log_ratios.len(), n * profiles);
         for (i, &h) in altitudes_m.iter().enumerate() {
             if !h.is_finite() {
-                return Err(AtmosphereError::NonFinite {
-                    origin: origin.to_owned(),
-                    location: format!("row index {i}"),
-                    column: "altitude_m",
-                    value: h,
-                });
+                return Err(rows.non_finite(i, "altitude_m", h));
             }
-            if i > 0 && h <= altitudes_m[i - 1] {
-                return Err(AtmosphereError::NotIncreasing {
-                    origin: origin.to_owned(),
-                    location: format!("row index {i}"),
-                    previous_m: altitudes_m[i - 1],
-                    altitude_m: h,
-                });
-            }
+            rows.check_increasing(&altitudes_m, i)?;
         }
         if let Some(k) = log_ratios.iter().position(|v| !v.is_finite()) {
+            let (profile, row) = (k / n, k % n);
+            let location = match rows.lines {
+                Some(_) => format!("{}, profile {profile}", rows.location(row)),
+                None => format!("profile index {profile}, row index {row}"),
+            };
             return Err(AtmosphereError::NonFinite {
                 origin: origin.to_owned(),
-                location: format!("profile index {}, row index {}", k / n, k % n),
+                location,
                 column: "log_ratio",
                 value: log_ratios[k],
             });
@@ -173,7 +174,12 @@ impl PerturbationEnsemble {
             log_ratios.extend_from_slice(&part.log_ratios);
             profiles += part.profiles;
         }
-        Self::build(&origin, first.altitudes_m.clone(), log_ratios, profiles)
+        Self::build(
+            &Rows::in_memory(&origin),
+            first.altitudes_m.clone(),
+            log_ratios,
+            profiles,
+        )
     }
 
     /// Where the ensemble came from (file name, `embedded:<name>`, …).
@@ -260,8 +266,10 @@ impl PerturbationEnsemble {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::embedded::MARSGRAM2010_NOMINAL;
+    use crate::model::Atmosphere;
+    use crate::policy::RangePolicy;
     use crate::test_support::assert_contains;
-    use crate::{Atmosphere, MARSGRAM2010_NOMINAL, RangePolicy};
 
     fn small() -> PerturbationEnsemble {
         PerturbationEnsemble::new(

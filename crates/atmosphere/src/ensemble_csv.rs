@@ -14,22 +14,28 @@
 //! round-trip form and log ratios with 6 decimals (absolute precision 5·10⁻⁷ in `ln ρ`, i.e. a
 //! relative density precision of 5·10⁻⁷, well below the 4-significant-digit rounding of the
 //! Mars-GRAM densities, ≥ 5·10⁻⁵ relative); reading and re-writing reproduces the text exactly.
+//! The text is split by the shared reader [`marsnet_scenario::table`]; errors name the line.
 
 use std::fmt::Write as _;
 
-use crate::csv::{content_lines, parse_field};
+use marsnet_scenario::table::{Columns, TableLayout, TextTable};
+
+use crate::columns::{is_numbered_header, numbered};
 use crate::ensemble::PerturbationEnsemble;
 use crate::error::AtmosphereError;
+use crate::rows::Rows;
 
 /// Decimals of the log ratios written by [`PerturbationEnsemble::to_csv_string`].
 pub const ENSEMBLE_CSV_DECIMALS: usize = 6;
 
-const EXPECTED_HEADER: &str = "`altitude_m,p000,p001,...` (one column per profile, in order)";
+/// Prefix of the profile columns (`p000`, `p001`, …).
+const PROFILE_PREFIX: &str = "p";
 
-/// Column name of profile `p`.
-fn profile_column(p: usize) -> String {
-    format!("p{p:03}")
-}
+/// The compact-CSV layout for the shared table reader.
+const LAYOUT: TableLayout = TableLayout::csv(
+    "CSV",
+    "`altitude_m,p000,p001,...` (one column per profile, in order)",
+);
 
 impl PerturbationEnsemble {
     /// The ensemble in the compact CSV format (see [module docs](crate::ensemble_csv)), with
@@ -43,7 +49,7 @@ impl PerturbationEnsemble {
         );
         out.push_str("altitude_m");
         for p in 0..count {
-            let _ = write!(out, ",{}", profile_column(p));
+            let _ = write!(out, ",{}", numbered(PROFILE_PREFIX, p));
         }
         out.push('\n');
         for (i, h) in self.altitudes_m().iter().enumerate() {
@@ -59,101 +65,22 @@ impl PerturbationEnsemble {
     /// Parses the compact CSV format (see [module docs](crate::ensemble_csv)); `source` names
     /// the file in errors, which give the 1-based line.
     pub fn from_csv_str(text: &str, source: &str) -> Result<Self, AtmosphereError> {
-        let mut lines = content_lines(text);
-        let Some((header_line, header)) = lines.next() else {
-            return Err(AtmosphereError::MissingHeader {
-                origin: source.to_owned(),
-                expected: EXPECTED_HEADER,
-            });
-        };
-        let names: Vec<&str> = header.split(',').map(str::trim).collect();
-        let valid = names.len() >= 2
-            && names[0] == "altitude_m"
-            && names[1..]
-                .iter()
-                .enumerate()
-                .all(|(p, n)| *n == profile_column(p));
-        if !valid {
-            return Err(AtmosphereError::CsvHeader {
-                origin: source.to_owned(),
-                line: header_line,
-                found: header.to_owned(),
-                expected: EXPECTED_HEADER,
-            });
-        }
-        let count = names.len() - 1;
-
-        let mut altitudes: Vec<f64> = Vec::new();
-        let mut rows: Vec<f64> = Vec::new();
-        for (line, content) in lines {
-            let start = rows.len();
-            let mut found = 0;
-            for token in content.split(',').map(str::trim) {
-                if found < names.len() {
-                    let value = parse_field(token, source, line, names[found])?;
-                    if !value.is_finite() {
-                        return Err(AtmosphereError::NonFinite {
-                            origin: source.to_owned(),
-                            location: format!("line {line}"),
-                            column: if found == 0 {
-                                "altitude_m"
-                            } else {
-                                "log_ratio"
-                            },
-                            value,
-                        });
-                    }
-                    if found == 0 {
-                        if let Some(&previous_m) = altitudes.last()
-                            && value <= previous_m
-                        {
-                            return Err(AtmosphereError::NotIncreasing {
-                                origin: source.to_owned(),
-                                location: format!("line {line}"),
-                                previous_m,
-                                altitude_m: value,
-                            });
-                        }
-                        altitudes.push(value);
-                    } else {
-                        rows.push(value);
-                    }
-                }
-                found += 1;
-            }
-            if found != names.len() {
-                return Err(AtmosphereError::FieldCount {
-                    origin: source.to_owned(),
-                    line,
-                    expected: names.len(),
-                    found,
-                });
-            }
-            debug_assert_eq!(rows.len() - start, count);
-        }
-        // Rows are altitude-major; the ensemble stores profile-major.
-        let n = altitudes.len();
-        let mut log_ratios = vec![0.0; rows.len()];
-        for (i, row) in rows.chunks_exact(count).enumerate() {
-            for (p, &x) in row.iter().enumerate() {
-                log_ratios[p * n + i] = x;
-            }
-        }
-        Self::build(source, altitudes, log_ratios, count)
+        let table = TextTable::parse(text, source, LAYOUT)?;
+        table
+            .expect_header(|names| is_numbered_header(names, &["altitude_m"], PROFILE_PREFIX, 1))?;
+        let count = table.columns().len() - 1;
+        let Columns { lines, values } = table.all_numbers()?;
+        let mut columns = values.into_iter();
+        let altitudes = columns.next().unwrap_or_default();
+        // One column per profile: concatenated, they are the profile-major storage.
+        let log_ratios = columns.flatten().collect();
+        Self::build(&Rows::text(source, &lines), altitudes, log_ratios, count)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::test_support::assert_contains;
-
-    fn err(text: &str) -> String {
-        match PerturbationEnsemble::from_csv_str(text, "e.csv") {
-            Ok(e) => panic!("expected an error, got {e:?}"),
-            Err(e) => e.to_string(),
-        }
-    }
 
     #[test]
     fn round_trip_is_exact_to_the_printed_precision() {
@@ -191,36 +118,5 @@ mod tests {
                     .contains("\naltitude_m,p000,p001\n-5000,0.016280,0.002346\n-4000,-0.333333,"),
             "unexpected layout:\n{text}"
         );
-    }
-
-    #[test]
-    fn errors_name_source_line_and_column() {
-        assert_contains(&err("# c\n\n"), &["e.csv", "no header", "altitude_m,p000"]);
-        assert_contains(
-            &err("altitude_m,p000,p002\n0,0,0\n1,0,0\n"),
-            &["e.csv", "line 1", "`altitude_m,p000,p002`"],
-        );
-        assert_contains(&err("altitude_m\n0\n1\n"), &["line 1", "`altitude_m`"]);
-        assert_contains(
-            &err("# a\naltitude_m,p000\n0,0.1\n1,x\n"),
-            &["e.csv", "line 4", "`p000`", "`x`"],
-        );
-        assert_contains(
-            &err("altitude_m,p000\n0,0.1\n1,0.2,0.3\n"),
-            &["line 3", "expected 2 fields", "found 3"],
-        );
-        assert_contains(
-            &err("altitude_m,p000\n0,0.1\n0,0.2\n"),
-            &[
-                "e.csv, line 3",
-                "altitude 0 m",
-                "previous row's altitude 0 m",
-            ],
-        );
-        assert_contains(
-            &err("altitude_m,p000\n0,0.1\n1,NaN\n"),
-            &["e.csv, line 3", "`log_ratio` is NaN"],
-        );
-        assert_contains(&err("altitude_m,p000\n0,0.1\n"), &["at least 2", "found 1"]);
     }
 }

@@ -2,10 +2,11 @@
 //!
 //! Every variant renders as one readable sentence that names where the problem is: the table's
 //! origin (file path, `embedded:<name>` or `in-memory table`), the line or row, and the offending
-//! value or token. I/O failures keep the underlying [`std::io::Error`] as their
-//! [`source`](std::error::Error::source).
+//! value or token. Failures of the table text itself (I/O, header, field count, numbers) are
+//! [`AtmosphereError::Table`], whose [`source`](std::error::Error::source) is the located
+//! [`TableError`] of the shared reader ([`marsnet_scenario::table`]).
 
-use std::path::PathBuf;
+use marsnet_scenario::table::TableError;
 
 /// Everything that can go wrong while building or querying an atmosphere model.
 #[derive(Debug, thiserror::Error)]
@@ -130,79 +131,11 @@ pub enum AtmosphereError {
         bottom_m: f64,
     },
 
-    /// A file contains no header line at all.
-    #[error("{origin}: no header line found; expected {expected}")]
-    MissingHeader {
-        /// Where the table came from.
-        origin: String,
-        /// Description of the expected header.
-        expected: &'static str,
-    },
-
-    /// The plain-CSV header is not one of the accepted ones.
-    #[error("{origin}, line {line}: CSV header must be {expected}, found `{found}`")]
-    CsvHeader {
-        /// Where the table came from.
-        origin: String,
-        /// 1-based line number.
-        line: usize,
-        /// The header line as found (trimmed).
-        found: String,
-        /// Description of the accepted headers.
-        expected: &'static str,
-    },
-
-    /// The Mars-GRAM header lacks a required column.
-    #[error(
-        "{origin}, line {line}: Mars-GRAM output header has no `{column}` column; the header has: \
-         {header}"
-    )]
-    MissingColumn {
-        /// Where the table came from.
-        origin: String,
-        /// 1-based line number of the header.
-        line: usize,
-        /// The missing column name.
-        column: &'static str,
-        /// The header's column names, space-separated.
-        header: String,
-    },
-
-    /// A data line has the wrong number of fields.
-    #[error("{origin}, line {line}: expected {expected} fields (as in the header), found {found}")]
-    FieldCount {
-        /// Where the table came from.
-        origin: String,
-        /// 1-based line number.
-        line: usize,
-        /// Number of header fields.
-        expected: usize,
-        /// Number of fields on this line.
-        found: usize,
-    },
-
-    /// A field is not a number.
-    #[error("{origin}, line {line}, column `{column}`: cannot parse `{token}` as a number")]
-    Parse {
-        /// Where the table came from.
-        origin: String,
-        /// 1-based line number.
-        line: usize,
-        /// Column name from the header.
-        column: String,
-        /// The offending token.
-        token: String,
-    },
-
-    /// Reading a table file failed.
-    #[error("cannot read atmosphere table `{}`", path.display())]
-    Io {
-        /// The file that could not be read.
-        path: PathBuf,
-        /// The underlying I/O error.
-        #[source]
-        source: std::io::Error,
-    },
+    /// A table file could not be read, or its text does not have the format's layout (header,
+    /// columns, field counts, numbers). The cause is the located reader error, which names the
+    /// file, the line, the column and what is allowed.
+    #[error("cannot load atmosphere table `{}`", .0.origin())]
+    Table(#[from] TableError),
 
     /// No embedded table has this name.
     #[error("unknown embedded atmosphere table `{name}`; available: {allowed}")]

@@ -10,8 +10,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::Atmosphere;
 use crate::error::AtmosphereError;
+use crate::model::Atmosphere;
 
 /// `ρ = ρ0 exp(−(h − h0)/H)`, zero strictly above the optional top altitude.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -2,15 +2,18 @@
 //!
 //! [`TableFormat`] selects the reader: [`TableFormat::Csv`] (see [`crate::csv`]) or
 //! [`TableFormat::MarsgramOutput`] (see [`crate::marsgram`]). Serialized names are `csv` and
-//! `marsgram-output`. The file's path is the table's origin in error messages.
+//! `marsgram-output`. [`DensityTable::from_text`] reads text in a format (the origin is given),
+//! [`DensityTable::from_path`] a file (the path is the origin in error messages).
 
 use std::path::Path;
 
+use marsnet_scenario::table::read_text;
 use serde::{Deserialize, Serialize};
 
 use crate::error::AtmosphereError;
 use crate::policy::RangePolicy;
 use crate::table::DensityTable;
+use crate::{csv, marsgram};
 
 /// On-disk format of a density table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -23,71 +26,72 @@ pub enum TableFormat {
 }
 
 impl DensityTable {
-    /// Reads and parses a table file. I/O errors name the path and keep the cause as source.
+    /// Reads and parses a table file (at most
+    /// [`MAX_TABLE_FILE_BYTES`](marsnet_scenario::table::MAX_TABLE_FILE_BYTES)). I/O errors
+    /// name the path and keep the cause as source.
     pub fn from_path(
         path: &Path,
         format: TableFormat,
         policy: RangePolicy,
     ) -> Result<Self, AtmosphereError> {
-        let text = std::fs::read_to_string(path).map_err(|source| AtmosphereError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        let origin = path.display().to_string();
-        match format {
-            TableFormat::Csv => Self::from_csv_str(&text, &origin, policy),
-            TableFormat::MarsgramOutput => Self::from_marsgram_output_str(&text, &origin, policy),
-        }
+        let text = read_text(path)?;
+        Self::from_text(&text, &path.display().to_string(), format, policy)
+    }
+
+    /// Parses table text in `format`; `origin` names it in errors.
+    pub fn from_text(
+        text: &str,
+        origin: &str,
+        format: TableFormat,
+        policy: RangePolicy,
+    ) -> Result<Self, AtmosphereError> {
+        let format = match format {
+            TableFormat::Csv => &csv::FORMAT,
+            TableFormat::MarsgramOutput => &marsgram::FORMAT,
+        };
+        Self::from_text_format(text, origin, format, policy)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::error::Error as _;
+    use crate::model::Atmosphere;
 
     #[test]
-    fn missing_file_names_path_and_keeps_cause() {
-        let path = Path::new("/nonexistent-marsnet-dir/no-such-table.csv");
-        match DensityTable::from_path(path, TableFormat::Csv, RangePolicy::default()) {
-            Ok(t) => panic!("expected an I/O error, got {t:?}"),
-            Err(e) => {
-                let msg = e.to_string();
-                assert!(
-                    msg.contains("/nonexistent-marsnet-dir/no-such-table.csv"),
-                    "expected the path in the message, got: {msg}"
-                );
-                assert!(e.source().is_some(), "expected an io::Error source");
-            }
+    fn both_formats_read_comments_blank_lines_and_optional_temperature() {
+        let with_t = "# comment\n\naltitude_m, density_kg_m3 ,temperature_k\n0,1e-2,210\r\n  # mid\n1000.0, 5E-3, 200.5\n\n";
+        let unused_garbage = "Denkgm3 HgtMOLA Time\n1.0E-2 0.0 ******\n5.0E-3 1.0 x\n";
+        let cases: [(TableFormat, &str, Option<&[f64]>); 4] = [
+            (TableFormat::Csv, with_t, Some(&[210.0, 200.5])),
+            (
+                TableFormat::Csv,
+                "altitude_m,density_kg_m3\n0,1e-2\n1000,5e-3\n",
+                None,
+            ),
+            (
+                TableFormat::MarsgramOutput,
+                "HgtMOLA Denkgm3 Temp\n0 1e-2 210\n1 5E-3 200.5\n",
+                Some(&[210.0, 200.5]),
+            ),
+            (TableFormat::MarsgramOutput, unused_garbage, None),
+        ];
+        for (format, text, temperatures) in cases {
+            let t = DensityTable::from_text(text, "t.txt", format, RangePolicy::default())
+                .unwrap_or_else(|e| panic!("{format:?} {text:?}: {e}"));
+            let what = format!("{format:?} {text:?}");
+            assert_eq!(t.altitudes_m(), &[0.0, 1000.0], "{what}: altitudes");
+            assert_eq!(t.densities_kg_m3(), &[1e-2, 5e-3], "{what}: densities");
+            assert_eq!(t.temperatures_k(), temperatures, "{what}: temperatures");
+            assert_eq!(
+                t.temperature_k(500.0).is_some(),
+                temperatures.is_some(),
+                "{what}"
+            );
+            let got = t.density_kg_m3(1000.0).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(got, 5e-3, "{what}: node value");
+            assert_eq!(t.origin(), "t.txt", "{what}: origin");
         }
-    }
-
-    #[test]
-    fn reads_a_file_and_uses_its_path_as_origin() {
-        let dir = std::env::temp_dir().join(format!("marsnet-atm-test-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{e}"));
-        let path = dir.join("bad.txt");
-        std::fs::write(&path, "HgtMOLA Denkgm3\n0 1e-2\n0.5 oops\n")
-            .unwrap_or_else(|e| panic!("{e}"));
-        let result =
-            DensityTable::from_path(&path, TableFormat::MarsgramOutput, RangePolicy::default());
-        let ok_path = dir.join("ok.csv");
-        std::fs::write(&ok_path, "altitude_m,density_kg_m3\n0,1\n1,0.5\n")
-            .unwrap_or_else(|e| panic!("{e}"));
-        let ok = DensityTable::from_path(&ok_path, TableFormat::Csv, RangePolicy::default());
-        let _ = std::fs::remove_dir_all(&dir);
-        match result {
-            Ok(t) => panic!("expected a parse error, got {t:?}"),
-            Err(e) => {
-                let msg = e.to_string();
-                assert!(
-                    msg.contains("bad.txt") && msg.contains("line 3") && msg.contains("`oops`"),
-                    "expected path, line 3 and token in the message, got: {msg}"
-                );
-            }
-        }
-        let ok = ok.unwrap_or_else(|e| panic!("{e}"));
-        assert_eq!(ok.row_count(), 2, "expected 2 rows, got {}", ok.row_count());
     }
 
     #[test]

@@ -36,6 +36,7 @@ use crate::ensemble::PerturbationEnsemble;
 use crate::error::AtmosphereError;
 use crate::grid::Grid;
 use crate::interp::interpolate_hold;
+use crate::rows::Rows;
 use crate::table::DensityTable;
 
 /// How the log perturbation is scaled before its covariance is decomposed.
@@ -169,7 +170,7 @@ impl KlModel {
             1.0
         };
         Self::from_parts(
-            ensemble.origin(),
+            &Rows::in_memory(ensemble.origin()),
             KlParts {
                 basis,
                 altitudes_m: ensemble.altitudes_m().to_vec(),
@@ -183,12 +184,14 @@ impl KlModel {
         )
     }
 
-    /// Validating constructor shared by the fit and the CSV reader.
-    pub(crate) fn from_parts(origin: &str, parts: KlParts) -> Result<Self, AtmosphereError> {
+    /// Validating constructor shared by the fit and the CSV reader; grid errors name rows by
+    /// `rows` (file lines or indices).
+    pub(crate) fn from_parts(rows: &Rows<'_>, parts: KlParts) -> Result<Self, AtmosphereError> {
+        let origin = rows.origin;
         let n = parts.altitudes_m.len();
         let kept = parts.eigenvalues.len();
         // Reuses the ensemble's grid checks (>= 2 finite, strictly increasing altitudes).
-        PerturbationEnsemble::build(origin, parts.altitudes_m.clone(), parts.mean.clone(), 1)?;
+        PerturbationEnsemble::build(rows, parts.altitudes_m.clone(), parts.mean.clone(), 1)?;
         let length = |argument: &'static str, expected: usize, found: usize| {
             if expected == found {
                 Ok(())
@@ -406,20 +409,14 @@ fn scale_vector(basis: KlBasis, std: &[f64]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Atmosphere, MARSGRAM2010_NOMINAL, RangePolicy};
+    use crate::embedded::MARSGRAM2010_NOMINAL;
+    use crate::model::Atmosphere;
+    use crate::policy::RangePolicy;
+    use crate::test_support::five_profiles;
 
     fn ensemble() -> PerturbationEnsemble {
-        PerturbationEnsemble::new(
-            vec![0.0, 1000.0, 2000.0, 3000.0],
-            vec![
-                vec![0.1, 0.2, -0.1, 0.5],
-                vec![-0.2, 0.0, 0.3, -0.4],
-                vec![0.05, -0.3, 0.1, 0.2],
-                vec![0.0, 0.1, -0.2, -0.1],
-                vec![0.3, 0.25, 0.0, 0.6],
-            ],
-        )
-        .unwrap_or_else(|e| panic!("{e}"))
+        PerturbationEnsemble::new(vec![0.0, 1000.0, 2000.0, 3000.0], five_profiles())
+            .unwrap_or_else(|e| panic!("{e}"))
     }
 
     fn fit(fraction: f64, basis: KlBasis) -> KlModel {

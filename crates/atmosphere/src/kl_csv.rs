@@ -25,24 +25,30 @@
 //! exactly `altitude_m,mean_log_ratio,std_log_ratio` followed by `mode_000 … mode_{K−1}`
 //! (three-digit, 0-based). [`KlModel::to_csv_string`] writes altitudes in Rust's shortest
 //! round-trip form and every other number with 10 significant digits; reading and re-writing
-//! reproduces the text exactly.
+//! reproduces the text exactly. The text (and the comment lines holding the metadata) is split
+//! by the shared reader [`marsnet_scenario::table`].
 
 use std::fmt::Write as _;
 
-use crate::csv::{content_lines, parse_field};
+use marsnet_scenario::table::{Columns, TableLayout, TextTable};
+
+use crate::columns::{is_numbered_header, numbered};
 use crate::error::AtmosphereError;
 use crate::kl::{KlBasis, KlModel, KlParts};
+use crate::rows::Rows;
 
 /// Decimals of the mantissa written by [`KlModel::to_csv_string`] (10 significant digits).
 pub const KL_CSV_MANTISSA_DECIMALS: usize = 9;
 
 const FIXED_COLUMNS: [&str; 3] = ["altitude_m", "mean_log_ratio", "std_log_ratio"];
-const EXPECTED_HEADER: &str = "`altitude_m,mean_log_ratio,std_log_ratio,mode_000,mode_001,...`";
+/// Prefix of the mode columns (`mode_000`, `mode_001`, …).
+const MODE_PREFIX: &str = "mode_";
+/// The Karhunen–Loève CSV layout for the shared table reader.
+const LAYOUT: TableLayout = TableLayout::csv(
+    "CSV",
+    "`altitude_m,mean_log_ratio,std_log_ratio,mode_000,mode_001,...`",
+);
 const KEYS: [&str; 4] = ["basis", "kept_fraction", "total_variance", "eigenvalues"];
-
-fn mode_column(k: usize) -> String {
-    format!("mode_{k:03}")
-}
 
 fn number(out: &mut String, value: f64) {
     let _ = write!(out, "{value:.KL_CSV_MANTISSA_DECIMALS$e}");
@@ -74,7 +80,7 @@ impl KlModel {
         out.push('\n');
         out.push_str(&FIXED_COLUMNS.join(","));
         for k in 0..kept {
-            let _ = write!(out, ",{}", mode_column(k));
+            let _ = write!(out, ",{}", numbered(MODE_PREFIX, k));
         }
         out.push('\n');
         for (i, h) in self.altitudes_m().iter().enumerate() {
@@ -94,30 +100,10 @@ impl KlModel {
     /// Parses the CSV format (see [module docs](crate::kl_csv)); `source` names the file in
     /// errors, which give the 1-based line.
     pub fn from_csv_str(text: &str, source: &str) -> Result<Self, AtmosphereError> {
-        let meta = Metadata::parse(text, source)?;
-        let mut lines = content_lines(text);
-        let Some((header_line, header)) = lines.next() else {
-            return Err(AtmosphereError::MissingHeader {
-                origin: source.to_owned(),
-                expected: EXPECTED_HEADER,
-            });
-        };
-        let names: Vec<&str> = header.split(',').map(str::trim).collect();
-        let valid = names.len() >= 3
-            && names[..3] == FIXED_COLUMNS
-            && names[3..]
-                .iter()
-                .enumerate()
-                .all(|(k, n)| *n == mode_column(k));
-        if !valid {
-            return Err(AtmosphereError::CsvHeader {
-                origin: source.to_owned(),
-                line: header_line,
-                found: header.to_owned(),
-                expected: EXPECTED_HEADER,
-            });
-        }
-        let kept = names.len() - 3;
+        let table = TextTable::parse(text, source, LAYOUT)?;
+        let meta = Metadata::parse(table.comments(), source)?;
+        table.expect_header(|names| is_numbered_header(names, &FIXED_COLUMNS, MODE_PREFIX, 0))?;
+        let kept = table.columns().len() - 3;
         if meta.eigenvalues.len() != kept {
             return Err(meta.error(
                 source,
@@ -128,63 +114,19 @@ impl KlModel {
                 ),
             ));
         }
-
-        let (mut altitudes, mut mean, mut std) = (Vec::new(), Vec::new(), Vec::new());
-        let mut rows = Vec::new();
-        for (line, content) in lines {
-            let mut found = 0;
-            for token in content.split(',').map(str::trim) {
-                if found < names.len() {
-                    let value = parse_field(token, source, line, names[found])?;
-                    match found {
-                        0 => {
-                            if let Some(&previous_m) = altitudes.last()
-                                && value <= previous_m
-                            {
-                                return Err(AtmosphereError::NotIncreasing {
-                                    origin: source.to_owned(),
-                                    location: format!("line {line}"),
-                                    previous_m,
-                                    altitude_m: value,
-                                });
-                            }
-                            altitudes.push(value);
-                        }
-                        1 => mean.push(value),
-                        2 => std.push(value),
-                        _ => rows.push(value),
-                    }
-                }
-                found += 1;
-            }
-            if found != names.len() {
-                return Err(AtmosphereError::FieldCount {
-                    origin: source.to_owned(),
-                    line,
-                    expected: names.len(),
-                    found,
-                });
-            }
-        }
-        // Rows are altitude-major; the model stores modes mode-major.
-        let n = altitudes.len();
-        let mut modes = vec![0.0; rows.len()];
-        if kept > 0 {
-            for (i, row) in rows.chunks_exact(kept).enumerate() {
-                for (k, &phi) in row.iter().enumerate() {
-                    modes[k * n + i] = phi;
-                }
-            }
-        }
+        let Columns { lines, values } = table.all_numbers()?;
+        let mut columns = values.into_iter();
+        let [altitudes_m, mean, std] = std::array::from_fn(|_| columns.next().unwrap_or_default());
         Self::from_parts(
-            source,
+            &Rows::text(source, &lines),
             KlParts {
                 basis: meta.basis,
-                altitudes_m: altitudes,
+                altitudes_m,
                 mean,
                 std,
+                // One column per mode: concatenated, they are the mode-major storage.
+                modes: columns.flatten().collect(),
                 eigenvalues: meta.eigenvalues,
-                modes,
                 kept_fraction: meta.kept_fraction,
                 total_variance: meta.total_variance,
             },
@@ -211,14 +153,14 @@ impl Metadata {
         }
     }
 
-    fn parse(text: &str, origin: &str) -> Result<Self, AtmosphereError> {
+    /// Reads the metadata from the table's comment lines (`(line, text after '#')`).
+    fn parse<'t>(
+        comments: impl Iterator<Item = (usize, &'t str)>,
+        origin: &str,
+    ) -> Result<Self, AtmosphereError> {
         let mut values: [Option<(usize, &str)>; 4] = [None; 4];
-        for (i, raw) in text.lines().enumerate() {
-            let line = i + 1;
-            let Some(rest) = raw.trim().strip_prefix('#') else {
-                continue;
-            };
-            let Some(entry) = rest.trim().strip_prefix("kl.") else {
+        for (line, comment) in comments {
+            let Some(entry) = comment.strip_prefix("kl.") else {
                 continue;
             };
             let (key, value) = entry.split_once('=').unwrap_or((entry, ""));
@@ -307,29 +249,13 @@ impl Metadata {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::PerturbationEnsemble;
-    use crate::test_support::assert_contains;
+    use crate::ensemble::PerturbationEnsemble;
+    use crate::test_support::five_profiles;
 
     fn model(fraction: f64) -> KlModel {
-        let e = PerturbationEnsemble::new(
-            vec![-5000.0, 0.0, 1000.5, 3000.0],
-            vec![
-                vec![0.1, 0.2, -0.1, 0.5],
-                vec![-0.2, 0.0, 0.3, -0.4],
-                vec![0.05, -0.3, 0.1, 0.2],
-                vec![0.0, 0.1, -0.2, -0.1],
-                vec![0.3, 0.25, 0.0, 0.6],
-            ],
-        )
-        .unwrap_or_else(|e| panic!("{e}"));
+        let e = PerturbationEnsemble::new(vec![-5000.0, 0.0, 1000.5, 3000.0], five_profiles())
+            .unwrap_or_else(|e| panic!("{e}"));
         KlModel::fit(&e, fraction).unwrap_or_else(|e| panic!("{e}"))
-    }
-
-    fn err(text: &str) -> String {
-        match KlModel::from_csv_str(text, "kl.csv") {
-            Ok(m) => panic!("expected an error, got {m:?}"),
-            Err(e) => e.to_string(),
-        }
     }
 
     fn close(got: f64, want: f64) -> bool {
@@ -370,50 +296,5 @@ mod tests {
             let again = back.to_csv_string();
             assert_eq!(again, text, "re-written text differs:\n{again}\nvs\n{text}");
         }
-    }
-
-    #[test]
-    fn errors_name_the_key_line_or_column() {
-        let text = model(1.0).to_csv_string();
-        let replace = |from: &str, to: &str| text.replacen(from, to, 1);
-        assert_contains(
-            &err(&replace("# kl.basis = correlation\n", "")),
-            &["kl.csv", "`# kl.basis = ...`", "missing"],
-        );
-        assert_contains(
-            &err(&replace("kl.basis = correlation", "kl.basis = pca")),
-            &["kl.basis", "line 2", "`pca`"],
-        );
-        assert_contains(
-            &err(&replace("kl.kept_fraction = ", "kl.kept_fraction = 2")),
-            &["kl.kept_fraction", "line 3", "not in [0, 1]"],
-        );
-        assert_contains(
-            &err(&replace("# kl.basis", "# kl.colour = red\n# kl.basis")),
-            &["line 2", "unknown key `kl.colour`"],
-        );
-        assert_contains(
-            &err(&replace(
-                "# kl.basis",
-                "# kl.total_variance = 1\n# kl.basis",
-            )),
-            &["kl.total_variance", "duplicate", "line 2"],
-        );
-        assert_contains(
-            &err(&replace("# kl.eigenvalues = ", "# kl.eigenvalues = 1.0,")),
-            &["kl.eigenvalues", "line 5", "for 4 mode columns"],
-        );
-        assert_contains(
-            &err(&replace("# kl.eigenvalues = ", "# kl.eigenvalues = x")),
-            &["kl.eigenvalues", "`x", "parse"],
-        );
-        assert_contains(
-            &err(&replace("std_log_ratio,mode_000", "std,mode_000")),
-            &["kl.csv", "line 6", "CSV header must be"],
-        );
-        assert_contains(
-            &err(&replace("\n0,", "\n0,abc")),
-            &["kl.csv", "line 8", "`mean_log_ratio`"],
-        );
     }
 }

@@ -6,10 +6,10 @@
 //! * [`DensityTable`] — tabulated profile, log-linear in density between nodes `h_i < h_{i+1}`:
 //!   `ln ρ(h) = ln ρ_i + (h − h_i)/(h_{i+1} − h_i) · (ln ρ_{i+1} − ln ρ_i)`
 //!   (piecewise exponential; exact for an isothermal layer). Out-of-range behaviour is set by a
-//!   [`RangePolicy`]. Tables come from vectors ([`DensityTable::new`]), plain CSV
-//!   ([`DensityTable::from_csv_str`]), Mars-GRAM `OUTPUT.txt`
-//!   ([`DensityTable::from_marsgram_output_str`]), files ([`DensityTable::from_path`]) or the
-//!   tables compiled in ([`DensityTable::embedded`], [`embedded_names`]).
+//!   [`RangePolicy`]. Tables come from vectors ([`DensityTable::new`]), text in a
+//!   [`TableFormat`] — plain CSV or Mars-GRAM `OUTPUT.txt` — ([`DensityTable::from_text`]),
+//!   files ([`DensityTable::from_path`]) or the tables compiled in ([`DensityTable::embedded`],
+//!   [`embedded_names`]).
 //! * [`Exponential`] — `ρ = ρ0 exp(−(h − h0)/H)`, optionally zero above a top altitude.
 //! * [`Vacuum`] — zero density everywhere.
 //!
@@ -27,12 +27,19 @@
 //! Queries with a non-finite altitude return [`AtmosphereError::NonFiniteAltitude`]; no query
 //! panics or allocates on success.
 //!
-//! Modules: [`table`] (interpolation), `grid` (segment lookup, private), [`policy`], [`csv`],
-//! [`marsgram`], [`format`](mod@format) (files), [`embedded`], [`exponential`], [`error`];
+//! Modules: [`model`] (the [`Atmosphere`] trait), [`table`] (interpolation), `grid` (segment
+//! lookup, private), `rows` (row locations in errors, private), `columns` (numbered column
+//! names, private), `density_text` (the density-table text formats as data, private),
+//! [`policy`], [`csv`], [`marsgram`], [`format`](mod@format) (files), [`embedded`],
+//! [`exponential`], [`error`];
 //! dispersions: [`ensemble`], [`ensemble_marsgram`], [`ensemble_csv`], [`kl`], [`kl_csv`],
-//! [`dispersion_embedded`], `interp` (profile interpolation, private).
+//! [`dispersion_embedded`], `interp` (profile interpolation, private). Every text format is
+//! read by the shared located-error reader [`marsnet_scenario::table`]; its errors arrive as
+//! [`AtmosphereError::Table`] with the reader's error as the cause.
 
+mod columns;
 pub mod csv;
+mod density_text;
 pub mod dispersion_embedded;
 pub mod embedded;
 pub mod ensemble;
@@ -46,14 +53,14 @@ mod interp;
 pub mod kl;
 pub mod kl_csv;
 pub mod marsgram;
+pub mod model;
 pub mod policy;
+mod rows;
 pub mod table;
 pub mod vacuum;
 
 #[cfg(test)]
 mod test_support;
-
-use std::sync::Arc;
 
 pub use dispersion_embedded::{
     MARSGRAM2010_MC200_KL, MARSGRAM2010_MC200_LAT00N, MARSGRAM2010_MC200_LAT20N, ensemble_names,
@@ -65,41 +72,15 @@ pub use error::AtmosphereError;
 pub use exponential::Exponential;
 pub use format::TableFormat;
 pub use kl::{KlBasis, KlModel};
+pub use model::Atmosphere;
 pub use policy::{AbovePolicy, BelowPolicy, RangePolicy};
 pub use table::DensityTable;
 pub use vacuum::Vacuum;
 
-/// Any density model: density at geometric altitude above the reference sphere.
-pub trait Atmosphere: Send + Sync + std::fmt::Debug {
-    /// Density in kg/m³ at `altitude_m` (m above the reference sphere).
-    ///
-    /// Errors for a non-finite altitude and, depending on the model, outside its valid range.
-    fn density_kg_m3(&self, altitude_m: f64) -> Result<f64, AtmosphereError>;
-}
-
-impl<T: Atmosphere + ?Sized> Atmosphere for &T {
-    #[inline]
-    fn density_kg_m3(&self, altitude_m: f64) -> Result<f64, AtmosphereError> {
-        (**self).density_kg_m3(altitude_m)
-    }
-}
-
-impl<T: Atmosphere + ?Sized> Atmosphere for Box<T> {
-    #[inline]
-    fn density_kg_m3(&self, altitude_m: f64) -> Result<f64, AtmosphereError> {
-        (**self).density_kg_m3(altitude_m)
-    }
-}
-
-impl<T: Atmosphere + ?Sized> Atmosphere for Arc<T> {
-    #[inline]
-    fn density_kg_m3(&self, altitude_m: f64) -> Result<f64, AtmosphereError> {
-        (**self).density_kg_m3(altitude_m)
-    }
-}
-
 #[cfg(test)]
 mod tests {
+    use std::sync::Arc;
+
     use super::*;
 
     #[test]

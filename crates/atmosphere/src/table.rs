@@ -24,10 +24,11 @@
 
 use std::fmt;
 
-use crate::Atmosphere;
 use crate::error::AtmosphereError;
 use crate::grid::Grid;
+use crate::model::Atmosphere;
 use crate::policy::{AbovePolicy, BelowPolicy, RangePolicy};
+use crate::rows::Rows;
 
 /// Origin name used for tables built from in-memory vectors.
 pub const IN_MEMORY_ORIGIN: &str = "in-memory table";
@@ -62,22 +63,6 @@ impl fmt::Debug for DensityTable {
     }
 }
 
-/// Names rows in error messages: file line numbers when known, else row indices.
-pub(crate) struct Rows<'a> {
-    pub(crate) origin: &'a str,
-    /// 1-based line number of each row, if the table came from text.
-    pub(crate) lines: Option<&'a [usize]>,
-}
-
-impl Rows<'_> {
-    fn location(&self, row: usize) -> String {
-        match self.lines.and_then(|l| l.get(row)) {
-            Some(line) => format!("line {line}"),
-            None => format!("row index {row}"),
-        }
-    }
-}
-
 impl DensityTable {
     /// Builds a table from columns (altitude m, density kg/m³, optional temperature K).
     ///
@@ -90,10 +75,7 @@ impl DensityTable {
         policy: RangePolicy,
     ) -> Result<Self, AtmosphereError> {
         Self::build(
-            &Rows {
-                origin: IN_MEMORY_ORIGIN,
-                lines: None,
-            },
+            &Rows::in_memory(IN_MEMORY_ORIGIN),
             altitudes_m,
             densities_kg_m3,
             temperatures_k,
@@ -135,12 +117,7 @@ impl DensityTable {
         for i in 0..n {
             let (h, rho) = (altitudes_m[i], densities_kg_m3[i]);
             let temp = temperatures_k.as_ref().map(|t| t[i]);
-            let non_finite = |column: &'static str, value: f64| AtmosphereError::NonFinite {
-                origin: origin.to_owned(),
-                location: rows.location(i),
-                column,
-                value,
-            };
+            let non_finite = |column: &'static str, value: f64| rows.non_finite(i, column, value);
             if !h.is_finite() {
                 return Err(non_finite("altitude_m", h));
             }
@@ -152,14 +129,7 @@ impl DensityTable {
             {
                 return Err(non_finite("temperature_k", t));
             }
-            if i > 0 && h <= altitudes_m[i - 1] {
-                return Err(AtmosphereError::NotIncreasing {
-                    origin: origin.to_owned(),
-                    location: rows.location(i),
-                    previous_m: altitudes_m[i - 1],
-                    altitude_m: h,
-                });
-            }
+            rows.check_increasing(&altitudes_m, i)?;
             if rho <= 0.0 {
                 return Err(AtmosphereError::NonPositiveDensity {
                     origin: origin.to_owned(),
@@ -293,10 +263,7 @@ impl DensityTable {
             densities.push(rho * f);
         }
         Self::build(
-            &Rows {
-                origin: &origin,
-                lines: None,
-            },
+            &Rows::in_memory(&origin),
             self.altitudes_m.clone(),
             densities,
             self.temperatures_k.clone(),
@@ -497,69 +464,52 @@ mod tests {
     }
 
     #[test]
-    fn above_policies() {
-        let top = ALTS[4];
-        let mk = |above| table(&ALTS, &RHOS, RangePolicy::new(above, BelowPolicy::Clamp));
-
-        let zero = mk(AbovePolicy::Zero);
-        let got = density(&zero, top + 1.0);
-        assert_eq!(got, 0.0, "Zero above: expected 0, got {got}");
-        let got = density(&zero, top);
-        assert_eq!(got, RHOS[4], "Zero at top: expected {}, got {got}", RHOS[4]);
-
-        let clamp = mk(AbovePolicy::Clamp);
-        let got = density(&clamp, top + 1.0e6);
-        assert_eq!(got, RHOS[4], "Clamp above: expected {}, got {got}", RHOS[4]);
-
-        let error = mk(AbovePolicy::Error);
-        let got = density(&error, top);
-        assert_eq!(
-            got, RHOS[4],
-            "Error at top: expected {}, got {got}",
-            RHOS[4]
-        );
-        match error.density_kg_m3(top + 1.0) {
-            Ok(v) => panic!("Error above: expected an error, got {v}"),
-            Err(e) => assert_contains(&e.to_string(), &["4001", "above", "[0, 4000]"]),
-        }
-    }
-
-    #[test]
-    fn below_policies() {
-        let mk = |below| table(&ALTS, &RHOS, RangePolicy::new(AbovePolicy::Zero, below));
-
-        let clamp = mk(BelowPolicy::Clamp);
-        let got = density(&clamp, -500.0);
-        assert_eq!(got, RHOS[0], "Clamp below: expected {}, got {got}", RHOS[0]);
-
-        let extrapolate = mk(BelowPolicy::Extrapolate);
-        let expected = (RHOS[0].ln() - 0.5 * (RHOS[1].ln() - RHOS[0].ln())).exp();
-        let got = density(&extrapolate, -500.0);
-        assert!(
-            rel(got, expected) < 1e-14,
-            "Extrapolate below: expected {expected}, got {got}"
-        );
-        let got = density(&extrapolate, 0.0);
-        assert_eq!(
-            got, RHOS[0],
-            "Extrapolate at bottom: expected {}, got {got}",
-            RHOS[0]
-        );
-        match extrapolate.density_kg_m3(-1.0e300) {
-            Ok(v) => panic!("expected overflow error, got {v}"),
-            Err(e) => assert_contains(&e.to_string(), &["non-finite", "below its bottom"]),
-        }
-
-        let error = mk(BelowPolicy::Error);
-        let got = density(&error, 0.0);
-        assert_eq!(
-            got, RHOS[0],
-            "Error at bottom: expected {}, got {got}",
-            RHOS[0]
-        );
-        match error.density_kg_m3(-1.0) {
-            Ok(v) => panic!("Error below: expected an error, got {v}"),
-            Err(e) => assert_contains(&e.to_string(), &["-1 m", "below", "[0, 4000]"]),
+    fn range_policies_at_and_beyond_both_ends() {
+        use AbovePolicy as A;
+        use BelowPolicy as B;
+        let extrapolated = (RHOS[0].ln() - 0.5 * (RHOS[1].ln() - RHOS[0].ln())).exp();
+        /// (above, below, query altitude m, density and relative tolerance, or message parts).
+        type Case = (A, B, f64, Result<(f64, f64), &'static [&'static str]>);
+        let cases: [Case; 11] = [
+            (A::Zero, B::Clamp, 4001.0, Ok((0.0, 0.0))),
+            (A::Zero, B::Clamp, 4000.0, Ok((RHOS[4], 0.0))),
+            (A::Clamp, B::Clamp, 4000.0 + 1.0e6, Ok((RHOS[4], 0.0))),
+            (A::Error, B::Clamp, 4000.0, Ok((RHOS[4], 0.0))),
+            (
+                A::Error,
+                B::Clamp,
+                4001.0,
+                Err(&["4001", "above", "[0, 4000]"]),
+            ),
+            (A::Zero, B::Clamp, -500.0, Ok((RHOS[0], 0.0))),
+            (A::Zero, B::Extrapolate, -500.0, Ok((extrapolated, 1e-14))),
+            (A::Zero, B::Extrapolate, 0.0, Ok((RHOS[0], 0.0))),
+            (
+                A::Zero,
+                B::Extrapolate,
+                -1.0e300,
+                Err(&["non-finite", "below its bottom"]),
+            ),
+            (A::Zero, B::Error, 0.0, Ok((RHOS[0], 0.0))),
+            (
+                A::Zero,
+                B::Error,
+                -1.0,
+                Err(&["-1 m", "below", "[0, 4000]"]),
+            ),
+        ];
+        for (above, below, h, want) in cases {
+            let t = table(&ALTS, &RHOS, RangePolicy::new(above, below));
+            match (t.density_kg_m3(h), want) {
+                (Ok(got), Ok((expected, tolerance))) => assert!(
+                    got == expected || rel(got, expected) < tolerance,
+                    "{above:?}/{below:?} at {h} m: expected {expected}, got {got}"
+                ),
+                (Err(e), Err(parts)) => assert_contains(&e.to_string(), parts),
+                (got, want) => {
+                    panic!("{above:?}/{below:?} at {h} m: expected {want:?}, got {got:?}")
+                }
+            }
         }
     }
 

@@ -1,6 +1,7 @@
 //! No atmosphere: density zero everywhere (vacuum propagation through the same equations).
 
-use crate::{Atmosphere, AtmosphereError};
+use crate::error::AtmosphereError;
+use crate::model::Atmosphere;
 
 /// Zero density at every altitude.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

@@ -1,14 +1,25 @@
 //! The central body: gravitational parameter, reference radius, J2 and rotation.
 //!
-//! Defaults are the values of Albert & Schaub (Section II, after Vallado, *Fundamentals of
-//! Astrodynamics*, 4th ed., App. D): μ = 4.305e4 km³/s², R = 3397.2 km, J2 = 0.001964,
-//! rotation period 1.02595675 days. Every value is data, set from the scenario.
+//! Every value is data, set from the scenario. The named Mars sets and their sources are in
+//! [`crate::mars`], which also gives `Body::default()` and [`Body::mars_albert_schaub`]
+//! (Albert & Schaub's constants, after Vallado).
 
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
+use thiserror::Error;
 
 /// Seconds per day (86400 s, the day used by the paper for rotation period and jettison times).
-pub const SECONDS_PER_DAY: f64 = 86_400.0;
+pub use crate::time::SECONDS_PER_DAY;
+
+/// A [`Body`] constant that is not physical.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[error("{field} = {value} is not a physical value")]
+pub struct BodyError {
+    /// The field, e.g. `mu_m3_s2`.
+    pub field: &'static str,
+    /// Its value.
+    pub value: f64,
+}
 
 /// A rotating oblate planet: point-mass + J2 gravity about the z axis, uniform rotation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -24,16 +35,6 @@ pub struct Body {
 }
 
 impl Body {
-    /// Mars with the constants of Albert & Schaub (2022), Section II.
-    pub fn mars_albert_schaub() -> Self {
-        Self {
-            mu_m3_s2: 4.305e13,
-            radius_m: 3_397_200.0,
-            j2: 0.001964,
-            rotation_period_s: 1.025_956_75 * SECONDS_PER_DAY,
-        }
-    }
-
     /// Rotation rate ω = 2π / period, rad/s.
     pub fn rotation_rate_rad_s(&self) -> f64 {
         std::f64::consts::TAU / self.rotation_period_s
@@ -49,8 +50,11 @@ impl Body {
         r.norm() - self.radius_m
     }
 
-    /// Check that every constant is physical; the message names the field.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Check that every constant is physical.
+    ///
+    /// # Errors
+    /// [`BodyError`] naming the first field that is not finite or out of range.
+    pub fn validate(&self) -> Result<(), BodyError> {
         let checks = [
             ("mu_m3_s2", self.mu_m3_s2, self.mu_m3_s2 > 0.0),
             ("radius_m", self.radius_m, self.radius_m > 0.0),
@@ -63,15 +67,12 @@ impl Body {
         ];
         for (name, v, ok) in checks {
             if !v.is_finite() || !ok {
-                return Err(format!("{name} = {v} is not a physical value"));
+                return Err(BodyError {
+                    field: name,
+                    value: v,
+                });
             }
         }
         Ok(())
-    }
-}
-
-impl Default for Body {
-    fn default() -> Self {
-        Self::mars_albert_schaub()
     }
 }

@@ -277,7 +277,7 @@ mod tests {
     use super::*;
     use crate::conics::{Elements, propagate_kepler, state_from_elements};
 
-    const MU_MARS: f64 = 42_828.37e9;
+    const MU_MARS: f64 = crate::mars::GM_MARS_SYSTEM_M3_S2;
 
     /// Truth: far out on the outbound leg (analytic Kepler propagation), the velocity direction
     /// converges to the outgoing asymptote.

@@ -132,7 +132,7 @@ mod tests {
 
     #[test]
     fn elements_roundtrip() {
-        let mu = 4.305e13;
+        let mu = crate::mars::ALBERT_SCHAUB.mu_m3_s2;
         for el in [
             Elements {
                 a_m: 8.0e6,
@@ -161,7 +161,7 @@ mod tests {
 
     #[test]
     fn analytic_kepler_full_period_returns() {
-        let mu = 4.305e13;
+        let mu = crate::mars::ALBERT_SCHAUB.mu_m3_s2;
         let el = Elements {
             a_m: 9.0e6,
             e: 0.4,

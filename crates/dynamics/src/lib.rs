@@ -1,6 +1,7 @@
 //! marsnet dynamics: the building block under every analysis.
 //!
 //! * [`body`] — the planet as data (μ, R, J2, rotation), Albert & Schaub's Mars by default.
+//! * [`mars`] — every Mars constant, in named sets with their sources (the one mission model).
 //! * [`frames`] — inertial ↔ planet-fixed ↔ planet-relative (lat, lon, alt, V, γ, ψ); RTN.
 //! * [`sphere`] — great-circle distance, azimuth and destination point.
 //! * [`gravity`], [`vehicle`], [`eom`] — J2 gravity, drag and lift, Cartesian and spherical
@@ -26,6 +27,7 @@ pub mod frames;
 pub mod gravity;
 pub mod integrator;
 pub mod lambert;
+pub mod mars;
 pub mod mars_orientation;
 pub mod nbody;
 pub mod roots;
@@ -34,8 +36,9 @@ pub mod time;
 pub mod trajectory;
 pub mod vehicle;
 
-pub use body::Body;
+pub use body::{Body, BodyError};
 pub use eom::{CartesianEom, EomError, SphericalEom};
 pub use frames::{CartesianState, PlanetRelative, Rtn};
 pub use integrator::{OdeSystem, Options};
-pub use vehicle::Vehicle;
+pub use mars::MarsConstants;
+pub use vehicle::{Vehicle, VehicleError};

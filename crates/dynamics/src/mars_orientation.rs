@@ -32,6 +32,7 @@
 //!
 //! Input epochs are TDB seconds past J2000 (2000-01-01T12:00:00 TDB).
 
+use crate::mars::IAU2015_ROTATION_DEG_PER_DAY;
 use nalgebra::{Matrix3, Vector3};
 
 /// One periodic term: (amplitude °, θ at J2000 °, θ rate °/Julian century).
@@ -126,13 +127,14 @@ pub fn prime_meridian_rad(tdb_s: f64) -> f64 {
     let d = tdb_s / 86400.0;
     let t = tdb_s / S_PER_CENTURY;
     // Reduce the large linear term first to keep precision.
-    let w = (176.049863 + (350.891982443297 * d).rem_euclid(360.0))
+    let w = (176.049863 + (IAU2015_ROTATION_DEG_PER_DAY * d).rem_euclid(360.0))
         + sum_terms(&PM_TERMS, t, f64::sin, false);
     w.rem_euclid(360.0).to_radians()
 }
 
 /// Mars rotation rate dW/dt, rad/s (secular part).
-pub const ROTATION_RATE_RAD_S: f64 = 350.891982443297 / 86400.0 * std::f64::consts::PI / 180.0;
+pub const ROTATION_RATE_RAD_S: f64 =
+    IAU2015_ROTATION_DEG_PER_DAY / 86400.0 * std::f64::consts::PI / 180.0;
 
 /// Frame (passive) rotation about x.
 fn r1(a: f64) -> Matrix3<f64> {

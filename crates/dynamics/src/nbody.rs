@@ -139,7 +139,7 @@ mod tests {
     /// 10 km step is the most accurate reference here.
     const H_POS: f64 = 1.0e4;
     const MU_SUN: f64 = 1.327_124_400_18e20;
-    const MU_MARS: f64 = 4.282_837e13;
+    const MU_MARS: f64 = crate::mars::GM_MARS_SYSTEM_M3_S2;
     const MU_EARTH: f64 = 3.986_004_418e14;
 
     fn model(e: &Vsop87Ephemeris) -> NBody<'_> {

@@ -88,7 +88,7 @@ mod tests {
 
     #[test]
     fn analytic_sphere_quarter_meridian_and_equator() {
-        let r = 3_397_200.0;
+        let r = crate::mars::ALBERT_SCHAUB.radius_m;
         let d = distance_m(LatLon::from_deg(0.0, 0.0), LatLon::from_deg(90.0, 0.0), r);
         let expected = std::f64::consts::FRAC_PI_2 * r;
         assert!((d - expected).abs() < 1e-6, "expected {expected} got {d}");

@@ -7,6 +7,18 @@
 //! raises the flight path and L sin σ turns the heading clockwise seen from above).
 
 use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// A [`Vehicle`] parameter that is not physical.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+pub enum VehicleError {
+    /// β must be finite and positive.
+    #[error("beta_kg_m2 = {0} must be finite and > 0")]
+    BallisticCoefficient(f64),
+    /// L/D and the bank angle must be finite.
+    #[error("lift_to_drag and bank must be finite")]
+    LiftOrBank,
+}
 
 /// A point-mass aerodynamic vehicle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -29,16 +41,16 @@ impl Vehicle {
         }
     }
 
-    /// Check the parameters are physical; the message names the field.
-    pub fn validate(&self) -> Result<(), String> {
+    /// Check the parameters are physical.
+    ///
+    /// # Errors
+    /// [`VehicleError`] naming the parameter.
+    pub fn validate(&self) -> Result<(), VehicleError> {
         if !(self.beta_kg_m2.is_finite() && self.beta_kg_m2 > 0.0) {
-            return Err(format!(
-                "beta_kg_m2 = {} must be finite and > 0",
-                self.beta_kg_m2
-            ));
+            return Err(VehicleError::BallisticCoefficient(self.beta_kg_m2));
         }
         if !self.lift_to_drag.is_finite() || !self.bank_rad.is_finite() {
-            return Err("lift_to_drag and bank must be finite".into());
+            return Err(VehicleError::LiftOrBank);
         }
         Ok(())
     }

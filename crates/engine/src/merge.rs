@@ -30,7 +30,9 @@ fn read(dir: &Path, name: &str) -> Result<Vec<u8>, EngineError> {
 /// Check that the manifests describe the shards 1..N of one run of `command`.
 fn check_run(command: &str, shards: &[(PathBuf, ShardManifest)]) -> Result<(), EngineError> {
     let Some((first_dir, first)) = shards.first() else {
-        return Err(EngineError::Usage("merge needs at least one shard folder".into()));
+        return Err(EngineError::Usage(
+            "merge needs at least one shard folder".into(),
+        ));
     };
     for (dir, m) in shards {
         if m.command != command {
@@ -50,7 +52,10 @@ fn check_run(command: &str, shards: &[(PathBuf, ShardManifest)]) -> Result<(), E
             });
         }
         for (same, what) in [
-            (m.config_sha256 == first.config_sha256, "scenarios (config.toml hashes)"),
+            (
+                m.config_sha256 == first.config_sha256,
+                "scenarios (config.toml hashes)",
+            ),
             (m.seed == first.seed, "seeds"),
             (m.total_trials == first.total_trials, "trial counts"),
             (m.shard.count == first.shard.count, "shard counts"),

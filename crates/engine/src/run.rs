@@ -203,7 +203,13 @@ pub(crate) fn commit<S: Study>(
     };
     let mut log = McapLog::create(&out.path().join("run.mcap"), &meta, config)?;
     study
-        .write(sc, design, results, records, &mut Outputs::new(&out, &mut log))
+        .write(
+            sc,
+            design,
+            results,
+            records,
+            &mut Outputs::new(&out, &mut log),
+        )
         .map_err(|source| EngineError::Study {
             command: command.clone(),
             source,

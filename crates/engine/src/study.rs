@@ -100,8 +100,7 @@ pub trait Study: Sync {
     /// # Errors
     /// [`StudyError::Input`] for a scenario the analysis cannot take, otherwise
     /// [`StudyError::Analysis`].
-    fn design(&self, scenario: &Self::Scenario, ctx: &Context)
-    -> Result<Self::Design, StudyError>;
+    fn design(&self, scenario: &Self::Scenario, ctx: &Context) -> Result<Self::Design, StudyError>;
 
     /// Trial `index`, drawing only from streams derived from `(seed, index)`.
     ///

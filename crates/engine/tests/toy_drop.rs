@@ -126,7 +126,10 @@ impl Study for ToyDrop {
         })
     }
     fn report(&self, _: &Drop, r: &Results) -> String {
-        format!("fall time {:.3} ± {:.3} s\n", r.fall_s.mean, r.fall_s.std_dev)
+        format!(
+            "fall time {:.3} ± {:.3} s\n",
+            r.fall_s.mean, r.fall_s.std_dev
+        )
     }
     fn write(
         &self,
@@ -140,7 +143,8 @@ impl Study for ToyDrop {
         for r in records {
             t.push(vec![(r.trial as i64).into(), r.cd.into(), r.fall_s.into()]);
             let msg = log_message(r.trial * 1_000_000_000, true, format!("{}", r.fall_s));
-            out.mcap().write("/toy/drop", r.trial * 1_000_000_000, &msg)?;
+            out.mcap()
+                .write("/toy/drop", r.trial * 1_000_000_000, &msg)?;
         }
         Ok(out.csv("drops.csv", &t)?)
     }
@@ -175,12 +179,21 @@ fn toy_drop_three_shards_merge_to_the_unsharded_run() {
         quiet: true,
         verbose: false,
     };
-    let whole = run(&ToyDrop, &request(&cfg, tmp.path().join("whole"), None), &ui).expect("run");
+    let whole = run(
+        &ToyDrop,
+        &request(&cfg, tmp.path().join("whole"), None),
+        &ui,
+    )
+    .expect("run");
     let shards: Vec<_> = (1..=3)
         .map(|k| {
             let dir = tmp.path().join(format!("s{k}"));
-            run(&ToyDrop, &request(&cfg, dir.clone(), Some(&format!("{k}/3"))), &ui)
-                .expect("shard");
+            run(
+                &ToyDrop,
+                &request(&cfg, dir.clone(), Some(&format!("{k}/3"))),
+                &ui,
+            )
+            .expect("shard");
             dir
         })
         .collect();
@@ -191,7 +204,11 @@ fn toy_drop_three_shards_merge_to_the_unsharded_run() {
         let v: serde_json::Value =
             serde_json::from_slice(&std::fs::read(d.join("summary.json")).expect("summary"))
                 .expect("json");
-        (v["results"].clone(), v["seed"].clone(), v["config_sha256"].clone())
+        (
+            v["results"].clone(),
+            v["seed"].clone(),
+            v["config_sha256"].clone(),
+        )
     };
     assert_eq!(results(&whole.dir), results(&merged_dir));
     for f in ["drops.csv", "config.toml"] {
@@ -207,7 +224,9 @@ fn toy_drop_three_shards_merge_to_the_unsharded_run() {
         messages(&merged_dir.join("run.mcap"))
     );
     // The analytic nominal: a drop without drag would take sqrt(2h/g); drag makes it longer.
-    let nominal = results(&whole.dir).0["nominal_fall_s"].as_f64().expect("nominal");
+    let nominal = results(&whole.dir).0["nominal_fall_s"]
+        .as_f64()
+        .expect("nominal");
     let vacuum = (2.0 * 800.0 / G).sqrt();
     println!("nominal fall {nominal:.4} s, vacuum {vacuum:.4} s");
     assert!(nominal > vacuum);

@@ -105,7 +105,10 @@ pub fn dte_table(
         .map(|c| {
             let t_e = marsnet_dynamics::time::parse_utc(&c.entry_utc)
                 .map(marsnet_dynamics::time::tdb_seconds_j2000)
-                .map_err(|e| RelayError::Pattern(format!("dte entry_utc: {e}")))?;
+                .map_err(|source| RelayError::Epoch {
+                    key: "dte.cases.entry_utc",
+                    source,
+                })?;
             let el = |t: f64| site.earth_elevation_deg(eph, t).map_err(err);
             let t_land = t_e + td;
             let e0 = el(t_land)?;

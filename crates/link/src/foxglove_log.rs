@@ -4,9 +4,9 @@
 //!   simulation time: 0 at the timeline start (entry − 420 s by default); each message carries
 //!   `t_since_entry_s` too, so Foxglove's Plot panel can use either.
 //! * `/link/scene` (`foxglove.SceneUpdate`, t = 0): frame `mars_fixed` (IAU 2015 body-fixed,
-//!   unit 1000 km): Mars (equatorial-radius sphere), the lander's track over the timeline
-//!   (approach, EDL, surface), each Mars asset's track, and for Earth stations a line from the
-//!   landing site toward the Earth (10 units long) at touchdown.
+//!   unit 1000 km): Mars (a sphere of the EDL model's body radius), the lander's track over
+//!   the timeline (approach, EDL, surface), each Mars asset's track, and for Earth stations a
+//!   line from the landing site toward the Earth (10 units long) at touchdown.
 //! * `/log` (`foxglove.Log`): the run's summary lines.
 //!
 //! Asset names become topic names with spaces as `_` (`/link/Green_Bank/margin`).
@@ -17,6 +17,8 @@ use marsnet_output::{McapError, McapLog};
 use nalgebra::Vector3;
 
 use crate::design::LinkDesign;
+use crate::mc::case::CaseResult;
+use crate::mc::results::McResults;
 use crate::relay::AssetKind;
 
 /// Scene length unit, m (1000 km).
@@ -68,7 +70,7 @@ pub fn scene(d: &LinkDesign) -> SceneUpdate {
             FRAME,
             "mars",
             [0.0; 3],
-            2.0 * 3_396_190.0 / SCENE_UNIT_M,
+            2.0 * d.track.edl.config.body.radius_m / SCENE_UNIT_M,
             rgba(0.8, 0.35, 0.2, 0.9),
             Vec::new(),
         ),
@@ -231,8 +233,8 @@ pub fn trace_topic(asset: &str) -> String {
 /// [`McapError`].
 pub fn write_mc(
     log: &mut McapLog,
-    results: &crate::mc::results::McResults,
-    cases: &[crate::mc::case::CaseResult],
+    results: &McResults,
+    cases: &[CaseResult],
     lines: &[String],
 ) -> Result<(), McapError> {
     for line in lines {

@@ -15,6 +15,11 @@
 //! * [`phasing`] — the orbiter phasing map and window (paper Fig. 6).
 //! * [`marco_map`] — the flyby B-plane target map and best targets (paper Fig. 7).
 //! * [`design`] — `marsnet link design`: all of the above on the nominal trajectory.
+//! * [`mc`] — `marsnet link mc`: the EDL Monte Carlo of the link margins (Table 3, Figs. 11–13).
+//! * [`summary`] — the typed summary.json `results` of `link design`.
+//! * [`report`], [`tables`], [`plots`], [`foxglove_log`] — the outputs (stdout report, CSV
+//!   tables, figures, run.mcap topics) as functions of the design and the typed results.
+//! * [`study`] — both commands as [`marsnet_engine::Study`] impls: what the binary runs.
 //! * [`scenario`] — the `link` scenario (embedded `insight-2018`).
 //!
 //! SI units inside (m, s, rad, kg); names carry the units at the boundaries (`_deg`, `_m_s`).
@@ -26,9 +31,13 @@ pub mod foxglove_log;
 pub mod marco_map;
 pub mod mc;
 pub mod phasing;
+pub mod plots;
 pub mod relay;
+pub mod report;
 pub mod scenario;
+pub mod study;
 pub mod summary;
+pub mod tables;
 pub mod track;
 
 pub use edl::{

@@ -188,7 +188,7 @@ fn acceptable(
 /// `[start_s, touchdown + after_touchdown_s]`.
 ///
 /// # Errors
-/// [`RelayError::Pattern`] if `asset` is not an orbiter; the track.
+/// [`RelayError::NotAnOrbiter`] if `asset` is not an orbiter; the track.
 pub fn phasing_map(
     cfg: &PhasingConfig,
     asset: &RelayAsset,
@@ -199,10 +199,7 @@ pub fn phasing_map(
     after_touchdown_s: f64,
 ) -> Result<PhasingMap, RelayError> {
     let AssetGeometry::Orbiter(base) = &asset.geometry else {
-        return Err(RelayError::Pattern(format!(
-            "phasing.orbiter `{}` is not an orbiter",
-            asset.name
-        )));
+        return Err(RelayError::NotAnOrbiter(asset.name.clone()));
     };
     let td = track.touchdown_s();
     let end = td + after_touchdown_s;

@@ -94,6 +94,18 @@ pub enum RelayError {
     /// Antenna pattern.
     #[error("antenna pattern: {0}")]
     Pattern(String),
+    /// A UTC epoch of the scenario (`key` names it).
+    #[error("{key}")]
+    Epoch {
+        /// Scenario key.
+        key: &'static str,
+        /// Cause.
+        #[source]
+        source: marsnet_dynamics::time::TimeError,
+    },
+    /// The asset named for the phasing map is not an orbiter.
+    #[error("phasing.orbiter `{0}` is not an orbiter")]
+    NotAnOrbiter(String),
     /// Lander track.
     #[error("lander track")]
     Track(#[from] crate::edl::EdlError),

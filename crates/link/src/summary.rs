@@ -109,6 +109,12 @@ pub struct Context {
     pub entry_lat_deg: f64,
     /// Entry point longitude, deg.
     pub entry_lon_deg: f64,
+    /// Entry speed (planet-relative), m/s.
+    pub entry_speed_m_s: f64,
+    /// Entry flight-path angle, deg.
+    pub entry_fpa_deg: f64,
+    /// Entry heading, deg.
+    pub entry_heading_deg: f64,
     /// Touchdown miss from the site, m (null if the entry was not solved for the site).
     pub landing_site_miss_m: Option<f64>,
     /// The lander's v∞ from its entry state, km/s.
@@ -136,6 +142,9 @@ pub struct RollSummary {
     pub worst_margin_under_chute_db: Option<f64>,
     /// The roll giving it, deg.
     pub worst_roll_deg: f64,
+    /// Best minimum margin under the chute over the rolls swept, dB (null: occulted at every
+    /// roll).
+    pub best_margin_under_chute_db: Option<f64>,
     /// Share of the rolls with a minimum margin under the chute below 0 dB.
     pub share_below_threshold_under_chute: f64,
 }
@@ -217,6 +226,9 @@ pub fn design_summary(d: &LinkDesign, relay_start_s: f64) -> DesignSummary {
             touchdown_epoch_utc: format_utc(d.entry_tdb_s + ev.touchdown_s),
             entry_lat_deg: entry.lat_deg,
             entry_lon_deg: entry.lon_deg,
+            entry_speed_m_s: entry.speed_m_s,
+            entry_fpa_deg: entry.fpa_deg,
+            entry_heading_deg: entry.heading_deg,
             landing_site_miss_m: d.site_solution.map(|s| s.0),
             lander_vinf_km_s: d.approach.vinf_icrf_m_s.norm() / 1e3,
             lambert_vinf_km_s: d.lambert_vinf_icrf_m_s.map(|v| v.norm() / 1e3),
@@ -249,6 +261,12 @@ pub fn roll_summary(r: &crate::design::RollSweep) -> RollSummary {
         asset: r.asset.clone(),
         worst_margin_under_chute_db: worst,
         worst_roll_deg: r.roll_deg.get(k).copied().unwrap_or(0.0),
+        best_margin_under_chute_db: r
+            .min_margin_under_chute_db
+            .iter()
+            .flatten()
+            .copied()
+            .reduce(f64::max),
         share_below_threshold_under_chute: below as f64 / r.roll_deg.len().max(1) as f64,
     }
 }

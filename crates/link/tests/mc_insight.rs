@@ -1,11 +1,11 @@
 //! `link mc` on the embedded InSight scenario: the qualitative findings with the stand-ins,
-//! the event-time spread, thread-count independence, the shard-file round trip, and the time
-//! budget (900 cases × 5 assets at 1 s ≤ 10 s on 2 cores).
+//! the event-time spread, thread-count independence, the record round trip (MessagePack, as
+//! the engine stores a shard's records), and the time budget (900 cases × 5 assets at 1 s ≤ 10 s on 2 cores).
 #![allow(clippy::unwrap_used, missing_docs)]
 
 use marsnet_link::design::{ephemeris, run_with};
-use marsnet_link::mc::{record, results_of, run_cases};
-use marsnet_link::relay::Epoch;
+use marsnet_link::mc::case::{CaseResult, McSetup};
+use marsnet_link::mc::{results_of, run_cases};
 use marsnet_link::scenario::LinkScenario;
 use marsnet_stats::ProgressOptions;
 
@@ -21,13 +21,11 @@ fn insight_900_cases_findings_and_budget() {
     let sc = LinkScenario::default();
     let (eph, entry) = ephemeris(&sc).unwrap();
     let d = run_with(&sc, &eph, entry).unwrap();
-    let ep = Epoch {
-        eph: &eph,
-        entry_tdb_s: entry,
-    };
     let t = std::time::Instant::now();
+    let setup = McSetup::new(&sc, d, eph, entry).unwrap();
+    let d = setup.design();
     let cases: Vec<u64> = (0..sc.mc.cases as u64).collect();
-    let r = run_cases(&sc, &d, ep, &cases, &quiet()).unwrap();
+    let r = run_cases(&setup, &cases, &quiet()).unwrap();
     let s = t.elapsed().as_secs_f64();
     println!(
         "{} cases x {} assets in {s:.2} s (budget 10 s)",
@@ -35,7 +33,7 @@ fn insight_900_cases_findings_and_budget() {
         d.assets.len()
     );
     assert!(s < 10.0);
-    let res = results_of(&sc, &d, &r);
+    let res = results_of(&sc, d, &r);
     let m = |asset: &str, key: &str| {
         res.metrics
             .iter()
@@ -71,19 +69,12 @@ fn insight_900_cases_findings_and_budget() {
         et.lander_separation.p1_s < ev.lander_separation_s
             && ev.lander_separation_s < et.lander_separation.p99_s
     );
-    // Shard files round trip: results from the read-back cases are identical.
-    let names: Vec<String> = d.assets.iter().map(|a| a.asset.name.clone()).collect();
-    let (no, nf) = (sc.orbiters.len(), sc.flybys.len());
-    let back = record::read(
-        &record::to_csv(&names, no, nf, &r),
-        &record::traces_bytes(&r),
-        &names,
-        no,
-        nf,
-        "memory",
-    )
-    .unwrap();
-    assert_eq!(results_of(&sc, &d, &back), res);
+    // Records round trip bit for bit through MessagePack: results from the read-back cases
+    // are identical.
+    let bytes = rmp_serde::to_vec(&r).unwrap();
+    let back: Vec<CaseResult> = rmp_serde::from_slice(&bytes).unwrap();
+    assert_eq!(back, r);
+    assert_eq!(results_of(&sc, d, &back), res);
 }
 
 #[test]
@@ -92,10 +83,7 @@ fn cases_identical_for_one_and_two_threads() {
     sc.mc.cases = 40;
     let (eph, entry) = ephemeris(&sc).unwrap();
     let d = run_with(&sc, &eph, entry).unwrap();
-    let ep = Epoch {
-        eph: &eph,
-        entry_tdb_s: entry,
-    };
+    let setup = McSetup::new(&sc, d, eph, entry).unwrap();
     let cases: Vec<u64> = (0..40).collect();
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -105,12 +93,12 @@ fn cases_identical_for_one_and_two_threads() {
         .num_threads(2)
         .build()
         .unwrap();
-    let a = one.install(|| run_cases(&sc, &d, ep, &cases, &quiet()).unwrap());
-    let b = two.install(|| run_cases(&sc, &d, ep, &cases, &quiet()).unwrap());
+    let a = one.install(|| run_cases(&setup, &cases, &quiet()).unwrap());
+    let b = two.install(|| run_cases(&setup, &cases, &quiet()).unwrap());
     assert_eq!(format!("{a:?}"), format!("{b:?}"));
     // A shard's cases equal the same cases of the whole run.
     let odd: Vec<u64> = (0..40).filter(|c| c % 2 == 1).collect();
-    let c = run_cases(&sc, &d, ep, &odd, &quiet()).unwrap();
+    let c = run_cases(&setup, &odd, &quiet()).unwrap();
     let whole_odd: Vec<_> = a.iter().filter(|x| x.case % 2 == 1).cloned().collect();
     assert_eq!(format!("{c:?}"), format!("{whole_odd:?}"));
 }

@@ -55,6 +55,7 @@
 //!
 //! SI units (m, s); angles in degrees where the name says `_deg`.
 
+use marsnet_dynamics::mars;
 use marsnet_dynamics::roots::{RootError, brent};
 use nalgebra::Vector3;
 
@@ -62,12 +63,12 @@ use nalgebra::Vector3;
 /// reference surface to count as occulted (see the module docs).
 pub const SURFACE_TOLERANCE_M: f64 = 1.0;
 
-/// IAU 2015 Mars equatorial radius, m (Archinal et al. 2018, Table 5).
-pub const MARS_EQUATORIAL_RADIUS_M: f64 = 3_396_190.0;
+/// IAU 2015 Mars equatorial radius, m ([`marsnet_dynamics::mars`]; Archinal et al. 2018, Table 5).
+pub const MARS_EQUATORIAL_RADIUS_M: f64 = mars::IAU2015_EQUATORIAL_RADIUS_M;
 
 /// IAU 2015 Mars polar radius (mean of north 3373.19 km and south 3379.21 km), m
-/// (Archinal et al. 2018, Table 5).
-pub const MARS_POLAR_RADIUS_M: f64 = 3_376_200.0;
+/// ([`marsnet_dynamics::mars`]; Archinal et al. 2018, Table 5).
+pub const MARS_POLAR_RADIUS_M: f64 = mars::IAU2015_POLAR_RADIUS_M;
 
 /// Time tolerance of the window-edge refinement in [`windows_above`], s.
 pub const CROSSING_TOL_S: f64 = 1e-9;
@@ -348,8 +349,8 @@ mod tests {
     use super::*;
     use crate::assets::orbiter::{MarsEquatorFrame, MeanElements, Orbiter, OrbiterGravity};
 
-    const R: f64 = 3_396_190.0;
-    const MU: f64 = 42_828.37e9;
+    const R: f64 = MARS_EQUATORIAL_RADIUS_M;
+    const MU: f64 = mars::GM_MARS_SYSTEM_M3_S2;
 
     /// Sphere R: a segment at perpendicular distance R + 0.5 m from the centre (tangent within
     /// the tolerance) is visible; at R − 2 m it is occulted; a ray through the centre is

@@ -14,8 +14,8 @@ use marsnet_dynamics::sphere::distance_m;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::central::central;
 use crate::delivery::Delivery;
-use crate::design::central;
 use crate::error::TargetError;
 use crate::scenario::DesignConfig;
 use crate::targeting::{Jacobian, offset};

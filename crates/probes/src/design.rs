@@ -27,48 +27,12 @@ use nalgebra::{Vector2, Vector3};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::delivery::{Carrier, Delivery, Outcome};
-use crate::downrange::{DownrangeAxis, DownrangeFrame};
+use crate::central::central;
+use crate::delivery::{Carrier, Delivery};
+use crate::downrange::DownrangeFrame;
 use crate::error::TargetError;
 use crate::scenario::{DesignConfig, PairConfig};
 use crate::targeting::{Jacobian, landing_site, offset};
-
-/// The central landing site and its downrange frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Central {
-    /// Downrange frame at the central site.
-    pub frame: DownrangeFrame,
-    /// Impact time of the central trajectory, s after entry.
-    pub impact_s: f64,
-}
-
-/// Fly the central entry state to the surface and set up the downrange frame.
-pub fn central(d: &Delivery<'_>, axis: DownrangeAxis) -> Result<Central, TargetError> {
-    match d.fly(0.0, d.entry_state())? {
-        Outcome::Landed {
-            t_s,
-            site,
-            ground_track_rad,
-            ..
-        } => Ok(Central {
-            frame: DownrangeFrame {
-                center: site,
-                azimuth_rad: match axis {
-                    DownrangeAxis::EntryHeading => d.entry().heading_rad,
-                    DownrangeAxis::GroundTrack => ground_track_rad,
-                },
-                radius_m: d.models().body.radius_m,
-            },
-            impact_s: t_s,
-        }),
-        Outcome::Missed {
-            periapsis_altitude_m,
-        } => Err(TargetError::Missed {
-            what: "the central entry trajectory".into(),
-            periapsis_altitude_km: periapsis_altitude_m / 1000.0,
-        }),
-    }
-}
 
 /// Carrier and Jacobian at one jettison time.
 #[derive(Debug, Clone, Copy)]
@@ -338,96 +302,5 @@ pub fn run(d: &Delivery<'_>, cfg: &DesignConfig) -> Result<DesignResult, TargetE
         downrange_azimuth_deg: frame.azimuth_rad.to_degrees(),
         vj_m_s: v0,
         pairs,
-    })
-}
-
-/// Everything `target design` computes.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct DesignReport {
-    /// The network (Table 2, Fig. 6).
-    pub network: DesignResult,
-    /// Fig. 3.
-    pub demo: crate::demo::DemoResult,
-    /// Fig. 4.
-    pub linearity: Vec<crate::linearity::LinearityPoint>,
-}
-
-/// Run the network design, the Fig. 3 demonstration and the Fig. 4 linearity study, all with
-/// the design tolerances (`design.rtol`, ...).
-pub fn report(
-    models: &crate::scenario::Models,
-    cfg: &DesignConfig,
-) -> Result<DesignReport, TargetError> {
-    let d = Delivery::new(models).with_tolerances(cfg.tolerances(&models.tolerances));
-    let (network, (demo, linearity)) = rayon::join(
-        || run(&d, cfg),
-        || {
-            rayon::join(
-                || crate::demo::run(&d, cfg),
-                || crate::linearity::run(&d, cfg),
-            )
-        },
-    );
-    Ok(DesignReport {
-        network: network?,
-        demo: demo?,
-        linearity: linearity?,
-    })
-}
-
-fn finite_or_null(x: f64) -> serde_json::Value {
-    if x.is_finite() {
-        serde_json::json!(x)
-    } else {
-        serde_json::Value::Null
-    }
-}
-
-/// The `results` object of `summary.json` for `target design` (10-target.md contract:
-/// `central_site`, `vj_m_s`, `pairs: [{name, downrange_km, crossrange_km, jettison_days,
-/// vj_hat: {r, theta, h}, errors_km: [plus, minus]}]`, `demo: {max_error_km, cases}`,
-/// `linearity: [{offset_deg, direction, error_km, vj_m_s, missed}]`), plus the refinement and
-/// the Fig. 6 curves.
-pub fn summary_results(r: &DesignReport) -> serde_json::Value {
-    let n = &r.network;
-    let pairs: Vec<serde_json::Value> = n
-        .pairs
-        .iter()
-        .map(|p| {
-            serde_json::json!({
-                "name": p.name,
-                "downrange_km": p.downrange_km,
-                "crossrange_km": p.crossrange_km,
-                "jettison_days": p.jettison_days,
-                "vj_m_s": p.vj_m_s,
-                "vj_hat": {"r": p.vj_hat_rtn[0], "theta": p.vj_hat_rtn[1], "h": p.vj_hat_rtn[2]},
-                "errors_km": [p.probes[0].error_km, p.probes[1].error_km],
-                "probes": p.probes,
-                "curve": p.curve,
-            })
-        })
-        .collect();
-    let linearity: Vec<serde_json::Value> = r
-        .linearity
-        .iter()
-        .map(|l| {
-            serde_json::json!({
-                "offset_deg": l.offset_deg,
-                "direction": l.direction,
-                "error_km": finite_or_null(l.error_km),
-                "error_deg": finite_or_null(l.error_deg),
-                "vj_m_s": l.vj_m_s,
-                "missed": l.missed,
-                "skips": l.skips,
-            })
-        })
-        .collect();
-    serde_json::json!({
-        "central_site": {"lat_deg": n.central_lat_deg, "lon_deg": n.central_lon_deg, "impact_s": n.central_impact_s},
-        "downrange_azimuth_deg": n.downrange_azimuth_deg,
-        "vj_m_s": n.vj_m_s,
-        "pairs": pairs,
-        "demo": r.demo,
-        "linearity": linearity,
     })
 }

@@ -17,7 +17,7 @@
 //! * **Angular offsets** (Figs. 3–4) are placed in the local tangent plane of the landing
 //!   coordinates: an offset δ along direction α from downrange is Δφ = δ cos(A − α),
 //!   Δθ = δ sin(A − α)/cos φ0. This is linear in δ — the paper notes that in Fig. 4 the required
-//!   |V_j| "increase[s] exactly linearly and the jettison directions are constant", which holds
+//!   |V_j| "increase\[s\] exactly linearly and the jettison directions are constant", which holds
 //!   only for targets on a straight line in (θ, φ) — and equals the polar placement to first
 //!   order in δ.
 //!

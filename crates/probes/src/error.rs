@@ -74,4 +74,12 @@ pub enum TargetError {
         "density dispersions need a tabulated nominal atmosphere (atmosphere.model = \"table\")"
     )]
     NoNominalTable,
+    /// The variance decomposition was asked of one shard of a run.
+    #[error(
+        "the variance decomposition (mc.decompose_trials = {decompose_trials}) runs only unsharded; set it to 0 for --shard runs"
+    )]
+    DecompositionSharded {
+        /// `mc.decompose_trials`.
+        decompose_trials: usize,
+    },
 }

@@ -127,7 +127,8 @@ use nalgebra::Vector3 as V3;
 use crate::delivery::Delivery;
 use crate::design::DesignResult;
 use crate::error::TargetError;
-use crate::mc::McRun;
+use crate::mc::TrialRecord;
+use crate::mc::results::NominalSite;
 use crate::scenario::Models;
 use crate::sweep::{SWEEP_PROBES, SweepResult};
 
@@ -266,12 +267,14 @@ pub fn write_design(
 pub fn write_mc(
     log: &mut McapLog,
     design_delivery: &Delivery<'_>,
-    run: &McRun,
+    network: &DesignResult,
+    probes: &[String],
+    nominal: &[NominalSite],
+    records: &[TrialRecord],
 ) -> Result<(), LogError> {
     let models = design_delivery.models();
-    let trajectories = network_trajectories(design_delivery, &run.design)?;
-    let sites: Vec<(String, LatLon)> = run
-        .nominal
+    let trajectories = network_trajectories(design_delivery, network)?;
+    let sites: Vec<(String, LatLon)> = nominal
         .iter()
         .map(|s| (s.probe.clone(), LatLon::from_deg(s.lat_deg, s.lon_deg)))
         .collect();
@@ -287,14 +290,14 @@ pub fn write_mc(
             true,
             format!(
                 "target mc: {} trials x {} probes",
-                run.records.len(),
-                run.probes.len()
+                records.len(),
+                probes.len()
             ),
         ),
     )?;
-    for r in &run.records {
+    for r in records {
         let t = r.trial * NS_PER_S;
-        for (name, s) in run.probes.iter().zip(&r.sites_deg) {
+        for (name, s) in probes.iter().zip(&r.sites_deg) {
             log.write(
                 "/target/landing_site",
                 t,

@@ -14,8 +14,8 @@ use marsnet_dynamics::sphere::{central_angle_rad, distance_m};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::central::central;
 use crate::delivery::{Delivery, Outcome};
-use crate::design::central;
 use crate::error::TargetError;
 use crate::scenario::DesignConfig;
 use crate::targeting::{Jacobian, offset};

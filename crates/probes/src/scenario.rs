@@ -14,7 +14,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::downrange::DownrangeAxis;
 use crate::error::TargetError;
-use crate::targeting::Differencing;
 
 /// Mars constants.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -1011,6 +1010,16 @@ impl McConfig {
             ));
         }
     }
+}
+
+/// Finite-difference scheme for the Jacobian.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Differencing {
+    /// (x(V + ΔV) − x(V))/ΔV: three perturbed propagations (the paper's Eq. 8).
+    Forward,
+    /// (x(V + ΔV) − x(V − ΔV))/(2ΔV): six perturbed propagations, second-order accurate.
+    Central,
 }
 
 /// The dynamics building blocks a scenario describes.

@@ -14,6 +14,7 @@ use nalgebra::Vector3;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::central::SiteSummary;
 use crate::delivery::{Carrier, Delivery, Outcome};
 use crate::error::TargetError;
 use crate::network::extreme_pairs;
@@ -186,29 +187,64 @@ pub fn run(models: &Models, cfg: &SweepConfig) -> Result<SweepResult, TargetErro
     Ok(SweepResult { nominal, rows })
 }
 
-/// The `results` object of `summary.json` for `target sweep` (10-target.md contract:
+/// One row of `target sweep` in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepRowSummary {
+    /// Jettison speed, cm/s.
+    pub vj_cm_s: f64,
+    /// Separation time before entry, days.
+    pub separation_days: f64,
+    /// Smallest pairwise distance, km.
+    pub min_distance_km: f64,
+    /// Largest pairwise distance, km.
+    pub max_distance_km: f64,
+    /// The closest pair.
+    pub min_pair: [String; 2],
+    /// The farthest pair.
+    pub max_pair: [String; 2],
+    /// Landing sites (lat, lon), deg, in [`SWEEP_PROBES`] order.
+    pub sites: Vec<[f64; 2]>,
+    /// Impact times, s after entry, in [`SWEEP_PROBES`] order.
+    pub impact_s: Vec<f64>,
+}
+
+/// The `results` of `summary.json` for `target sweep` (10-target.md contract:
 /// `rows: [{vj_cm_s, separation_days, min_distance_km, max_distance_km, sites: [[lat_deg,
 /// lon_deg], ...]}]`, plus the probe order, closest/farthest pairs and the nominal site).
-pub fn summary_results(r: &SweepResult) -> serde_json::Value {
-    let rows: Vec<serde_json::Value> = r
-        .rows
-        .iter()
-        .map(|row| {
-            serde_json::json!({
-                "vj_cm_s": row.case.vj_cm_s,
-                "separation_days": row.case.separation_days,
-                "min_distance_km": row.min_distance_km,
-                "max_distance_km": row.max_distance_km,
-                "min_pair": row.min_pair,
-                "max_pair": row.max_pair,
-                "sites": row.sites.iter().map(|s| [s.lat_deg, s.lon_deg]).collect::<Vec<_>>(),
-                "impact_s": row.sites.iter().map(|s| s.impact_s).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
-    serde_json::json!({
-        "probes": SWEEP_PROBES.iter().map(|(n, _)| *n).collect::<Vec<_>>(),
-        "nominal_site": {"lat_deg": r.nominal.lat_deg, "lon_deg": r.nominal.lon_deg, "impact_s": r.nominal.impact_s},
-        "rows": rows,
-    })
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SweepSummary {
+    /// Probe names in site order.
+    pub probes: Vec<&'static str>,
+    /// The central landing site (no jettison).
+    pub nominal_site: SiteSummary,
+    /// One row per case.
+    pub rows: Vec<SweepRowSummary>,
+}
+
+impl SweepSummary {
+    /// The summary of a sweep.
+    pub fn of(r: &SweepResult) -> Self {
+        Self {
+            probes: SWEEP_PROBES.iter().map(|(n, _)| *n).collect(),
+            nominal_site: SiteSummary {
+                lat_deg: r.nominal.lat_deg,
+                lon_deg: r.nominal.lon_deg,
+                impact_s: r.nominal.impact_s,
+            },
+            rows: r
+                .rows
+                .iter()
+                .map(|row| SweepRowSummary {
+                    vj_cm_s: row.case.vj_cm_s,
+                    separation_days: row.case.separation_days,
+                    min_distance_km: row.min_distance_km,
+                    max_distance_km: row.max_distance_km,
+                    min_pair: row.min_pair.clone(),
+                    max_pair: row.max_pair.clone(),
+                    sites: row.sites.iter().map(|s| [s.lat_deg, s.lon_deg]).collect(),
+                    impact_s: row.sites.iter().map(|s| s.impact_s).collect(),
+                })
+                .collect(),
+        }
+    }
 }

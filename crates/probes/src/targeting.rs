@@ -18,20 +18,11 @@
 use marsnet_dynamics::sphere::{LatLon, wrap_pi};
 use nalgebra::{Matrix2, Matrix2x3, Vector2, Vector3};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
 use crate::delivery::{Carrier, Delivery};
 use crate::error::TargetError;
-
-/// Finite-difference scheme for the Jacobian.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Differencing {
-    /// (x(V + ΔV) − x(V))/ΔV: three perturbed propagations (the paper's Eq. 8).
-    Forward,
-    /// (x(V + ΔV) − x(V − ΔV))/(2ΔV): six perturbed propagations, second-order accurate.
-    Central,
-}
+/// The finite-difference scheme (a scenario setting, `design.differencing`).
+pub use crate::scenario::Differencing;
 
 /// The landing-coordinate Jacobian at one jettison time.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -29,37 +29,24 @@ impl EmbeddedScenario {
     }
 }
 
+/// An [`EmbeddedScenario`] whose text is `configs/scenarios/<name>.toml`.
+macro_rules! scenario {
+    ($name:literal, $command:literal, default: $default:literal) => {
+        EmbeddedScenario {
+            name: $name,
+            command: $command,
+            default: $default,
+            text: include_str!(concat!("../../../configs/scenarios/", $name, ".toml")),
+        }
+    };
+}
+
 const SCENARIOS: &[EmbeddedScenario] = &[
-    EmbeddedScenario {
-        name: "cerberus-network",
-        command: "target",
-        default: true,
-        text: include_str!("../../../configs/scenarios/cerberus-network.toml"),
-    },
-    EmbeddedScenario {
-        name: "phoenix-open",
-        command: "tcm",
-        default: true,
-        text: include_str!("../../../configs/scenarios/phoenix-open.toml"),
-    },
-    EmbeddedScenario {
-        name: "phoenix-day16",
-        command: "tcm",
-        default: false,
-        text: include_str!("../../../configs/scenarios/phoenix-day16.toml"),
-    },
-    EmbeddedScenario {
-        name: "phoenix-close",
-        command: "tcm",
-        default: false,
-        text: include_str!("../../../configs/scenarios/phoenix-close.toml"),
-    },
-    EmbeddedScenario {
-        name: "insight-2018",
-        command: "link",
-        default: true,
-        text: include_str!("../../../configs/scenarios/insight-2018.toml"),
-    },
+    scenario!("cerberus-network", "target", default: true),
+    scenario!("phoenix-open", "tcm", default: true),
+    scenario!("phoenix-day16", "tcm", default: false),
+    scenario!("phoenix-close", "tcm", default: false),
+    scenario!("insight-2018", "link", default: true),
 ];
 
 /// All embedded scenarios.

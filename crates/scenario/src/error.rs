@@ -2,17 +2,20 @@
 
 use std::path::PathBuf;
 
+use crate::table::ReadError;
+
 /// Why a scenario could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    /// The file could not be read.
+    /// The file could not be read (missing, unreadable, not UTF-8, or more than
+    /// [`MAX_TABLE_FILE_BYTES`](crate::table::MAX_TABLE_FILE_BYTES)).
     #[error("cannot read scenario file `{}`", path.display())]
     Io {
         /// The path.
         path: PathBuf,
         /// The cause.
         #[source]
-        source: std::io::Error,
+        source: ReadError,
     },
     /// A syntax, unknown-key or type error in the file.
     #[error("scenario `{origin}`{}{}: {message}", line.map(|l| format!(", line {l}")).unwrap_or_default(), key.as_ref().map(|k| format!(", key `{k}`")).unwrap_or_default())]

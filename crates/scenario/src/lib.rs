@@ -13,56 +13,26 @@
 //!
 //! Analyses define their scenario as a serde struct with `#[serde(default, deny_unknown_fields)]`
 //! and implement [`Validate`] for value ranges.
+//!
+//! Numeric table files (atmosphere tables, antenna patterns) are read by [`table`]: one reader
+//! with the same located errors (file, line, column, what is allowed) and a file-size cap.
+//!
+//! Modules: `load` (layering), `overrides` (`--set`), `locate` (key → line), `validate`
+//! ([`Validate`], [`Invalid`], [`check`]), `embedded` (compiled-in scenarios), `error`,
+//! [`table`] (numeric text tables).
 
 mod embedded;
 mod error;
 mod load;
 mod locate;
 mod overrides;
+pub mod table;
+mod validate;
 
 pub use embedded::{EmbeddedScenario, embedded, embedded_for, embedded_scenarios};
 pub use error::ScenarioError;
 pub use load::{Loaded, Origin, Source, load};
 pub use locate::line_of_key;
-pub use overrides::Override;
-
-/// A value-range problem found after deserialisation.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Invalid {
-    /// Dotted key path, e.g. `probe.beta_kg_m2`.
-    pub key: String,
-    /// What is wrong and what is allowed.
-    pub message: String,
-}
-
-impl Invalid {
-    /// A problem at `key`.
-    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
-        Self {
-            key: key.into(),
-            message: message.into(),
-        }
-    }
-}
-
-/// Semantic validation of a deserialised scenario.
-pub trait Validate {
-    /// Every problem found (empty when valid).
-    fn validate(&self) -> Vec<Invalid>;
-
-    /// Make relative file paths in the scenario absolute against `base` (the scenario file's
-    /// directory), so the resolved `config.toml` works from anywhere. Default: no paths.
-    fn resolve_paths(&mut self, base: &std::path::Path) {
-        let _ = base;
-    }
-}
-
-/// Push a problem unless `value` is finite and satisfies `ok`.
-pub fn check(out: &mut Vec<Invalid>, key: &str, value: f64, ok: bool, allowed: &str) {
-    if !value.is_finite() || !ok {
-        out.push(Invalid::new(
-            key,
-            format!("must be {allowed} (got {value})"),
-        ));
-    }
-}
+pub use overrides::{Override, OverrideError};
+pub use table::{ReadError, TableError, TableLayout, TextTable};
+pub use validate::{Invalid, Validate, check};

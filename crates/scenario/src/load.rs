@@ -6,10 +6,12 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 use toml::{Table, Value};
 
+use crate::embedded::embedded;
 use crate::error::ScenarioError;
 use crate::locate::{key_on_line, line_of_key, line_of_offset};
 use crate::overrides::Override;
-use crate::{Validate, embedded};
+use crate::table::{MAX_TABLE_FILE_BYTES, read_capped};
+use crate::validate::Validate;
 
 /// Where a scenario's text came from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -30,9 +32,9 @@ pub struct Source {
 }
 
 impl Source {
-    /// Read a scenario file.
+    /// Read a scenario file (at most [`MAX_TABLE_FILE_BYTES`]).
     pub fn from_path(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        let text = read_capped(path, MAX_TABLE_FILE_BYTES).map_err(|source| ScenarioError::Io {
             path: path.to_path_buf(),
             source,
         })?;
@@ -100,11 +102,10 @@ where
     let mut table: Table = toml::from_str(&source.text).map_err(|e| file_error(source, &e))?;
     let mut scenario: T = toml::from_str(&source.text).map_err(|e| file_error(source, &e))?;
     for o in overrides {
-        o.apply(&mut table)
-            .map_err(|message| ScenarioError::Override {
-                arg: o.arg.clone(),
-                message,
-            })?;
+        o.apply(&mut table).map_err(|e| ScenarioError::Override {
+            arg: o.arg.clone(),
+            message: e.to_string(),
+        })?;
         scenario = Value::Table(table.clone())
             .try_into()
             .map_err(|e: toml::de::Error| ScenarioError::Override {
@@ -231,42 +232,65 @@ mod tests {
     }
 
     #[test]
-    fn unknown_key_names_file_line_key_and_allowed() {
-        let e = load::<Sc>(&src("[probe]\n\nbta_kg_m2 = 11.0\n"), &[]).expect_err("must fail");
-        let m = e.to_string();
-        assert!(
-            m.contains("my.toml") && m.contains("line 3") && m.contains("bta_kg_m2"),
-            "{m}"
-        );
-        assert!(m.contains("beta_kg_m2") && m.contains("expected"), "{m}");
+    fn file_errors_name_line_key_and_what_is_allowed() {
+        let cases: [(&str, &[&str]); 3] = [
+            (
+                "[probe]\n\nbta_kg_m2 = 11.0\n",
+                &["my.toml", "line 3", "bta_kg_m2", "beta_kg_m2", "expected"],
+            ),
+            (
+                "[probe]\nbeta_kg_m2 = \"ten\"\n",
+                &["line 2", "key `beta_kg_m2`"],
+            ),
+            (
+                "[probe]\nbeta_kg_m2 = -1.0\n",
+                &["line 2", "probe.beta_kg_m2", "> 0"],
+            ),
+        ];
+        for (text, needles) in cases {
+            let m = load::<Sc>(&src(text), &[])
+                .expect_err("must fail")
+                .to_string();
+            for n in needles {
+                assert!(m.contains(n), "{text:?}: expected `{n}` in: {m}");
+            }
+        }
     }
 
     #[test]
-    fn bad_type_names_line_and_key() {
-        let e = load::<Sc>(&src("[probe]\nbeta_kg_m2 = \"ten\"\n"), &[]).expect_err("must fail");
-        let m = e.to_string();
-        assert!(
-            m.contains("line 2") && m.contains("key `beta_kg_m2`"),
-            "{m}"
-        );
+    fn override_errors_name_the_argument() {
+        for (arg, start) in [
+            ("probe.beta_kg_m2=-3", "--set probe.beta_kg_m2=-3"),
+            ("probe.nope=1", "--set probe.nope=1: unknown field `nope`"),
+            (
+                "probe.beta_kg_m2.x=1",
+                "--set probe.beta_kg_m2.x=1: `probe.beta_kg_m2` is a value, not a table",
+            ),
+        ] {
+            let o: Override = arg.parse().expect("valid");
+            let m = load::<Sc>(&src("[probe]\nbeta_kg_m2 = 1.0\n"), &[o])
+                .expect_err("must fail")
+                .to_string();
+            assert!(m.starts_with(start), "{arg}: expected `{start}…`, got: {m}");
+        }
     }
 
     #[test]
-    fn invalid_value_names_line_or_override() {
-        let e = load::<Sc>(&src("[probe]\nbeta_kg_m2 = -1.0\n"), &[]).expect_err("must fail");
-        let m = e.to_string();
+    fn scenario_files_are_read_up_to_the_cap() {
+        let e = Source::from_path(Path::new("/nonexistent-marsnet/s.toml")).expect_err("missing");
         assert!(
-            m.contains("line 2") && m.contains("probe.beta_kg_m2") && m.contains("> 0"),
-            "{m}"
-        );
-        let o: Override = "probe.beta_kg_m2=-3".parse().expect("valid");
-        let e = load::<Sc>(&src(""), &[o]).expect_err("must fail");
-        assert!(
-            e.to_string().starts_with("--set probe.beta_kg_m2=-3"),
+            matches!(e, ScenarioError::Io { .. }) && e.to_string().contains("s.toml"),
             "{e}"
         );
-        let o: Override = "probe.nope=1".parse().expect("valid");
-        let e = load::<Sc>(&src(""), &[o]).expect_err("must fail");
-        assert!(e.to_string().contains("unknown field `nope`"), "{e}");
+        if Path::new("/dev/zero").exists() {
+            let e = Source::from_path(Path::new("/dev/zero")).expect_err("endless");
+            let cause = std::error::Error::source(&e).map(ToString::to_string);
+            assert!(
+                cause
+                    .as_ref()
+                    .is_some_and(|c| c.contains("more than 67108864 bytes")),
+                "{e}: {cause:?}"
+            );
+        }
     }
 }

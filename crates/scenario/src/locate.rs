@@ -11,27 +11,23 @@ pub fn line_of_key(text: &str, dotted: &str) -> Option<usize> {
     let mut arrays: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
-        if line.starts_with("[[") {
-            let name = line
-                .trim_matches(|c| c == '[' || c == ']')
-                .trim()
-                .to_string();
-            let k = arrays.entry(name.clone()).or_insert(0);
-            table = format!("{name}[{k}]");
-            *k += 1;
-            if table == dotted {
-                return Some(i + 1);
-            }
-            continue;
-        }
         if line.starts_with('[') {
-            table = line
-                .trim_start_matches('[')
-                .split(']')
-                .next()
-                .unwrap_or("")
-                .trim()
-                .to_string();
+            table = if line.starts_with("[[") {
+                let name = line
+                    .trim_matches(|c| c == '[' || c == ']')
+                    .trim()
+                    .to_string();
+                let k = arrays.entry(name.clone()).or_insert(0);
+                *k += 1;
+                format!("{name}[{}]", *k - 1)
+            } else {
+                line.trim_start_matches('[')
+                    .split(']')
+                    .next()
+                    .unwrap_or("")
+                    .trim()
+                    .to_string()
+            };
             if table == dotted {
                 return Some(i + 1);
             }
@@ -80,21 +76,41 @@ pub(crate) fn line_of_offset(text: &str, offset: usize) -> usize {
 mod tests {
     use super::*;
 
+    /// Plain tables, one key per line.
+    const TABLES: &str = "a = 1\n[probe]\n# c\nbeta_kg_m2 = 10.0\n[entry]\nspeed_m_s = 6000\n";
+    /// An array of tables with an inline table.
+    const ARRAYS: &str = "[[tcm]]\nname = \"a\"\n[[tcm]]\nname = \"b\"\nod = { rho = 2 }\n";
+
     #[test]
     fn finds_keys_in_tables() {
-        let text = "a = 1\n[probe]\n# c\nbeta_kg_m2 = 10.0\n[entry]\nspeed_m_s = 6000\n";
-        assert_eq!(line_of_key(text, "a"), Some(1));
-        assert_eq!(line_of_key(text, "probe.beta_kg_m2"), Some(4));
-        assert_eq!(line_of_key(text, "entry.speed_m_s"), Some(6));
-        assert_eq!(line_of_key(text, "entry"), Some(5));
-        assert_eq!(line_of_key(text, "probe.speed_m_s"), None);
-        assert_eq!(key_on_line(text, 4).as_deref(), Some("beta_kg_m2"));
-        assert_eq!(key_on_line(text, 3), None);
-        let arrays = "[[tcm]]\nname = \"a\"\n[[tcm]]\nname = \"b\"\nod = { rho = 2 }\n";
-        assert_eq!(line_of_key(arrays, "tcm[0].name"), Some(2));
-        assert_eq!(line_of_key(arrays, "tcm[1].name"), Some(4));
-        assert_eq!(line_of_key(arrays, "tcm[1].od.rho"), Some(5));
-        assert_eq!(line_of_key(arrays, "tcm[1]"), Some(3));
-        assert_eq!(line_of_key(arrays, "tcm[2].name"), None);
+        /// Dotted keys and the lines they are on.
+        type Keys = &'static [(&'static str, Option<usize>)];
+        let cases: [(&str, Keys); 4] = [
+            (
+                TABLES,
+                &[
+                    ("a", Some(1)),
+                    ("probe.beta_kg_m2", Some(4)),
+                    ("entry.speed_m_s", Some(6)),
+                ],
+            ),
+            (TABLES, &[("entry", Some(5)), ("probe.speed_m_s", None)]),
+            (
+                ARRAYS,
+                &[
+                    ("tcm[0].name", Some(2)),
+                    ("tcm[1].name", Some(4)),
+                    ("tcm[1]", Some(3)),
+                ],
+            ),
+            (ARRAYS, &[("tcm[1].od.rho", Some(5)), ("tcm[2].name", None)]),
+        ];
+        for (text, keys) in cases {
+            for &(key, line) in keys {
+                assert_eq!(line_of_key(text, key), line, "{key} in {text:?}");
+            }
+        }
+        assert_eq!(key_on_line(TABLES, 4).as_deref(), Some("beta_kg_m2"));
+        assert_eq!(key_on_line(TABLES, 3), None);
     }
 }

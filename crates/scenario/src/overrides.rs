@@ -19,16 +19,45 @@ pub struct Override {
     pub value: Value,
 }
 
-impl FromStr for Override {
-    type Err = String;
+/// Why a `--set` argument is malformed or cannot be applied.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OverrideError {
+    /// No `=` in the argument.
+    #[error("`{arg}` is not of the form key=value (e.g. probe.beta_kg_m2=12)")]
+    NotKeyValue {
+        /// The argument as given.
+        arg: String,
+    },
+    /// The key has an empty part (`a..b`, `.a`, `a.`, or nothing).
+    #[error("`{key}` is not a valid dotted key")]
+    InvalidKey {
+        /// The key as given.
+        key: String,
+    },
+    /// The override has no key path at all (an [`Override`] built by hand).
+    #[error("empty key")]
+    EmptyKey,
+    /// A part of the key names a value where a table is needed.
+    #[error("`{prefix}` is a value, not a table")]
+    NotATable {
+        /// The dotted key up to that value.
+        prefix: String,
+    },
+}
 
-    fn from_str(arg: &str) -> Result<Self, String> {
-        let (k, v) = arg.split_once('=').ok_or_else(|| {
-            format!("`{arg}` is not of the form key=value (e.g. probe.beta_kg_m2=12)")
-        })?;
+impl Override {
+    /// Parses `key=value`: the value as a TOML value (`1e-9`, `true`, `"text"`, `[1, 2]`), else
+    /// as a bare string.
+    pub fn new(arg: &str) -> Result<Self, OverrideError> {
+        let (k, v) = arg
+            .split_once('=')
+            .ok_or_else(|| OverrideError::NotKeyValue {
+                arg: arg.to_string(),
+            })?;
         let path: Vec<String> = k.trim().split('.').map(|s| s.trim().to_string()).collect();
         if path.iter().any(|p| p.is_empty()) {
-            return Err(format!("`{k}` is not a valid dotted key"));
+            return Err(OverrideError::InvalidKey { key: k.to_string() });
         }
         let v = v.trim();
         let value = match format!("v = {v}").parse::<Table>() {
@@ -43,20 +72,20 @@ impl FromStr for Override {
             value,
         })
     }
-}
 
-impl Override {
     /// Apply to a table, creating intermediate tables as needed.
-    pub fn apply(&self, root: &mut Table) -> Result<(), String> {
+    pub fn apply(&self, root: &mut Table) -> Result<(), OverrideError> {
         let mut t = root;
-        let (last, parents) = self.path.split_last().ok_or("empty key")?;
+        let (last, parents) = self.path.split_last().ok_or(OverrideError::EmptyKey)?;
         for (i, p) in parents.iter().enumerate() {
             let entry = t
                 .entry(p.clone())
                 .or_insert_with(|| Value::Table(Table::new()));
-            t = entry.as_table_mut().ok_or_else(|| {
-                format!("`{}` is a value, not a table", self.path[..=i].join("."))
-            })?;
+            t = entry
+                .as_table_mut()
+                .ok_or_else(|| OverrideError::NotATable {
+                    prefix: self.path[..=i].join("."),
+                })?;
         }
         t.insert(last.clone(), self.value.clone());
         Ok(())
@@ -65,6 +94,17 @@ impl Override {
     /// The dotted key.
     pub fn key(&self) -> String {
         self.path.join(".")
+    }
+}
+
+/// The message of [`Override::new`]'s error, for `clap` value parsers and `str::parse` (the
+/// binary and the engine name `String` as the error type today; use [`Override::new`] for the
+/// typed [`OverrideError`]).
+impl FromStr for Override {
+    type Err = String;
+
+    fn from_str(arg: &str) -> Result<Self, String> {
+        Self::new(arg).map_err(|e| e.to_string())
     }
 }
 
@@ -83,7 +123,39 @@ mod tests {
         assert_eq!(o.value, Value::String("marsgram2010-nominal".into()));
         let o: Override = "sweep.vj_cm_s=[5, 10]".parse().expect("valid");
         assert!(matches!(o.value, Value::Array(_)));
-        assert!("novalue".parse::<Override>().is_err());
-        assert!("a..b=1".parse::<Override>().is_err());
+        assert_eq!(
+            ["novalue", "a..b=1"].map(Override::new),
+            [
+                Err(OverrideError::NotKeyValue {
+                    arg: "novalue".into()
+                }),
+                Err(OverrideError::InvalidKey { key: "a..b".into() }),
+            ]
+        );
+        assert_eq!(
+            "novalue".parse::<Override>(),
+            Err("`novalue` is not of the form key=value (e.g. probe.beta_kg_m2=12)".into())
+        );
+    }
+
+    #[test]
+    fn apply_creates_tables_and_refuses_to_descend_into_values() {
+        let mut root = Table::new();
+        let o = Override::new("a.b.c=1").expect("valid");
+        o.apply(&mut root).expect("applies");
+        assert_eq!(root["a"]["b"]["c"], Value::Integer(1));
+        let o = Override::new("a.b.c.d=2").expect("valid");
+        assert_eq!(
+            o.apply(&mut root),
+            Err(OverrideError::NotATable {
+                prefix: "a.b.c".into()
+            })
+        );
+        let empty = Override {
+            arg: String::new(),
+            path: Vec::new(),
+            value: Value::Integer(0),
+        };
+        assert_eq!(empty.apply(&mut root), Err(OverrideError::EmptyKey));
     }
 }

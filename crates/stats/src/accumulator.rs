@@ -53,7 +53,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::StatsError;
+use crate::error::StatsError;
 
 /// Streaming accumulator of count, mean, sample variance, min and max
 /// (Welford update, Chan et al. merge). See the [module docs](self).
@@ -223,6 +223,22 @@ mod tests {
         );
     }
 
+    /// Same count, min and max, and mean and variance to 1e-12 relative.
+    fn same_summary(got: &Accumulator, want: &Accumulator, what: &str) {
+        assert_eq!(got.count(), want.count(), "{what}: count");
+        assert_eq!(got.min(), want.min(), "{what}: min");
+        assert_eq!(got.max(), want.max(), "{what}: max");
+        let mean = &format!("{what}: mean");
+        rel_close(got.mean().unwrap(), want.mean().unwrap(), 1e-12, mean);
+        let variance = &format!("{what}: variance");
+        rel_close(
+            got.variance().unwrap(),
+            want.variance().unwrap(),
+            1e-12,
+            variance,
+        );
+    }
+
     /// Deterministic noise in [0, 1): 64-bit LCG (Knuth MMIX constants), top 53 bits.
     fn noise(n: usize, seed: u64) -> Vec<f64> {
         let mut s = seed;
@@ -301,39 +317,14 @@ mod tests {
             let mut acc_a: Accumulator = a.iter().collect();
             let acc_b: Accumulator = b.iter().collect();
             acc_a.merge(&acc_b);
-            assert_eq!(acc_a.count(), seq.count(), "split {split}: count");
-            assert_eq!(acc_a.min(), seq.min(), "split {split}: min");
-            assert_eq!(acc_a.max(), seq.max(), "split {split}: max");
-            rel_close(
-                acc_a.mean().unwrap(),
-                seq.mean().unwrap(),
-                1e-12,
-                "merged mean",
-            );
-            rel_close(
-                acc_a.variance().unwrap(),
-                seq.variance().unwrap(),
-                1e-12,
-                "merged variance",
-            );
+            same_summary(&acc_a, &seq, &format!("split {split}"));
         }
         // Many uneven chunks merged left to right.
         let mut total = Accumulator::new();
         for chunk in x.chunks(333) {
             total.merge(&chunk.iter().collect());
         }
-        rel_close(
-            total.mean().unwrap(),
-            seq.mean().unwrap(),
-            1e-12,
-            "chunked mean",
-        );
-        rel_close(
-            total.variance().unwrap(),
-            seq.variance().unwrap(),
-            1e-12,
-            "chunked variance",
-        );
+        same_summary(&total, &seq, "chunked");
         // Fixed order ⇒ bit-identical on repetition.
         let mut again = Accumulator::new();
         for chunk in x.chunks(333) {

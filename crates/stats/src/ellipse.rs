@@ -44,7 +44,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::StatsError;
+use crate::error::StatsError;
 
 /// Relative tolerance for a negative minor eigenvalue (times the trace).
 const PSD_RTOL: f64 = 1e-12;
@@ -127,8 +127,8 @@ impl CovarianceEllipse {
                 got: x.len(),
             });
         }
-        crate::validate(x)?;
-        crate::validate(y)?;
+        crate::sample::validate(x)?;
+        crate::sample::validate(y)?;
         let n = x.len() as f64;
         let mx = x.iter().sum::<f64>() / n;
         let my = y.iter().sum::<f64>() / n;
@@ -159,7 +159,7 @@ mod tests {
     use std::f64::consts::{FRAC_PI_2, PI};
 
     use super::*;
-    use crate::TrialStream;
+    use crate::stream::TrialStream;
 
     fn check(got: CovarianceEllipse, major: f64, minor: f64, angle: f64, tol: f64) {
         println!(

@@ -40,11 +40,14 @@ pub enum StatsError {
         /// Requested upper bound.
         hi: f64,
     },
-    /// Histogram bin count must be in `1..=Histogram::MAX_BINS`.
-    #[error("invalid histogram bin count {bins}: need 1..={max}", max = crate::Histogram::MAX_BINS)]
+    /// Histogram bin count must be in `1..=max_bins`
+    /// (`Histogram::MAX_BINS`).
+    #[error("invalid histogram bin count {bins}: need 1..={max_bins}")]
     BadHistogramBins {
         /// Requested number of bins.
         bins: usize,
+        /// The largest bin count allowed.
+        max_bins: usize,
     },
     /// Two histograms with different `lo`, `hi` or bin count cannot be merged.
     #[error("histogram layouts differ: cannot merge")]

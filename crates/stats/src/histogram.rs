@@ -19,7 +19,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::StatsError;
+use crate::error::StatsError;
 
 /// Fixed-width histogram with `counts.len()` bins over `[lo, hi]`. See the
 /// [module docs](self) for the binning rule.
@@ -55,12 +55,18 @@ impl Histogram {
             return Err(StatsError::BadHistogramRange { lo, hi });
         }
         if bins == 0 || bins > Self::MAX_BINS {
-            return Err(StatsError::BadHistogramBins { bins });
+            return Err(StatsError::BadHistogramBins {
+                bins,
+                max_bins: Self::MAX_BINS,
+            });
         }
         let mut counts = Vec::new();
         counts
             .try_reserve_exact(bins)
-            .map_err(|_| StatsError::BadHistogramBins { bins })?;
+            .map_err(|_| StatsError::BadHistogramBins {
+                bins,
+                max_bins: Self::MAX_BINS,
+            })?;
         counts.resize(bins, 0);
         Ok(Histogram {
             lo,
@@ -83,7 +89,7 @@ impl Histogram {
     /// [`StatsError::BadHistogramBins`], or [`StatsError::BadHistogramRange`]
     /// if `max − min` (or the widened range) overflows.
     pub fn from_values(values: &[f64], bins: usize) -> Result<Histogram, StatsError> {
-        crate::validate(values)?;
+        crate::sample::validate(values)?;
         let (mut lo, mut hi) = values
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
@@ -387,7 +393,10 @@ mod tests {
             let e = Histogram::new(0.0, 1.0, bins).unwrap_err();
             assert_eq!(
                 e,
-                StatsError::BadHistogramBins { bins },
+                StatsError::BadHistogramBins {
+                    bins,
+                    max_bins: Histogram::MAX_BINS
+                },
                 "bins={bins}: got {e:?}"
             );
         }
@@ -399,7 +408,12 @@ mod tests {
             "expected NonFinite at 1, got {e:?}"
         );
         let e = Histogram::from_values(&[1.0, 2.0], 0).unwrap_err();
-        assert_eq!(e, StatsError::BadHistogramBins { bins: 0 }, "got {e:?}");
+        let max_bins = Histogram::MAX_BINS;
+        assert_eq!(
+            e,
+            StatsError::BadHistogramBins { bins: 0, max_bins },
+            "got {e:?}"
+        );
         let e = Histogram::from_values(&[-f64::MAX, f64::MAX], 2).unwrap_err();
         assert!(
             matches!(e, StatsError::BadHistogramRange { .. }),

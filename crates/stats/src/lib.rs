@@ -69,6 +69,7 @@
 //! * [`sensitivity`] — [`first_order_saltelli`], [`total_effect_jansen`]:
 //!   Sobol indices from pick-freeze samples.
 //! * [`error`] — [`StatsError`].
+//! * `sample` (private) — the input checks every routine shares (non-empty, finite).
 
 pub mod accumulator;
 pub mod cubature;
@@ -80,6 +81,7 @@ pub mod mvn;
 pub mod normal;
 pub mod percentile;
 pub mod runner;
+mod sample;
 pub mod sensitivity;
 pub mod stream;
 pub mod summary;
@@ -96,26 +98,3 @@ pub use runner::{ProgressOptions, Shard, run_trials};
 pub use sensitivity::{first_order_saltelli, total_effect_jansen};
 pub use stream::TrialStream;
 pub use summary::Summary;
-
-/// Returns `Err(Empty)` for an empty slice, `Err(NonFinite)` naming the first
-/// non-finite value, `Ok(())` otherwise.
-pub(crate) fn validate(values: &[f64]) -> Result<(), StatsError> {
-    if values.is_empty() {
-        return Err(StatsError::Empty);
-    }
-    match values.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(StatsError::NonFinite {
-            index,
-            value: values[index],
-        }),
-        None => Ok(()),
-    }
-}
-
-/// Validated, ascending-sorted copy of `values` (total order).
-pub(crate) fn sorted_copy(values: &[f64]) -> Result<Vec<f64>, StatsError> {
-    validate(values)?;
-    let mut sorted = values.to_vec();
-    sorted.sort_unstable_by(f64::total_cmp);
-    Ok(sorted)
-}

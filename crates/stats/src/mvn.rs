@@ -42,7 +42,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::{StatsError, TrialStream};
+use crate::error::StatsError;
+use crate::stream::TrialStream;
 
 /// Relative tolerance of the symmetry check (times the largest `|Σ_ij|`).
 const SYMMETRY_RTOL: f64 = 1e-12;
@@ -86,7 +87,7 @@ impl MultivariateNormal {
                 got: mean.len(),
             });
         }
-        crate::validate(mean.as_slice())?;
+        crate::sample::validate(mean.as_slice())?;
         let n = rows;
         for col in 0..n {
             for row in 0..n {

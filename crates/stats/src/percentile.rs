@@ -24,7 +24,8 @@
 //! mathematically equal) expression when `g ≥ 0.5`, so results agree with
 //! NumPy to within an ulp or so, not always bit for bit.
 
-use crate::{StatsError, validate};
+use crate::error::StatsError;
+use crate::sample::validate;
 
 /// Percentile `p ∈ [0, 100]` of `sorted` (ascending), by linear interpolation
 /// between closest ranks (Hyndman & Fan type 7, NumPy's default `"linear"`):

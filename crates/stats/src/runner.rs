@@ -62,7 +62,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::StatsError;
+use crate::error::StatsError;
 
 /// One of `count` interleaved shards of a Monte Carlo run: `--shard K/N` is
 /// `Shard { index: K, count: N }`, 1-based, `1 ≤ K ≤ N`. Shard `K/N` holds
@@ -265,7 +265,7 @@ fn progress_bar(total: u64, options: &ProgressOptions) -> ProgressBar {
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::TrialStream;
+    use crate::stream::TrialStream;
 
     const SEED: u64 = 0x5eed;
 

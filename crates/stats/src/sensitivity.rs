@@ -51,7 +51,7 @@
 //! Commun. 181 (2010) 259–270. M. J. W. Jansen, "Analysis of variance
 //! designs for model output", Comput. Phys. Commun. 117 (1999) 35–43.
 
-use crate::StatsError;
+use crate::error::StatsError;
 
 /// Population mean and variance (divisor `n`) of the concatenation of
 /// `parts` (two-pass). Requires validated, non-empty input.
@@ -85,9 +85,9 @@ fn check(first: &[f64], others: &[(&'static str, &[f64])]) -> Result<(), StatsEr
             });
         }
     }
-    crate::validate(first)?;
+    crate::sample::validate(first)?;
     for &(_, s) in others {
-        crate::validate(s)?;
+        crate::sample::validate(s)?;
     }
     Ok(())
 }
@@ -150,7 +150,7 @@ mod tests {
     use std::f64::consts::PI;
 
     use super::*;
-    use crate::TrialStream;
+    use crate::stream::TrialStream;
 
     /// Pick-freeze outputs `(f_A, f_B, [f_AB_i])` for a model of `d` inputs,
     /// input `k` of point `j` drawn by `draw` from

@@ -30,7 +30,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::StatsError;
+use crate::error::StatsError;
 use crate::percentile::percentile_unchecked;
 
 /// Descriptive summary of a Monte Carlo sample. See the
@@ -67,7 +67,7 @@ impl Summary {
     /// [`StatsError::Empty`] for an empty slice; [`StatsError::NonFinite`]
     /// naming the index of the first NaN or infinite value.
     pub fn from_values(values: &[f64]) -> Result<Summary, StatsError> {
-        let sorted = crate::sorted_copy(values)?;
+        let sorted = crate::sample::sorted_copy(values)?;
         let (Some(&min), Some(&max)) = (sorted.first(), sorted.last()) else {
             return Err(StatsError::Empty);
         };

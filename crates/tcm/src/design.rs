@@ -22,6 +22,8 @@
 //!   the least linear removal cost |K⁺(b − B*)| at TCM-1 with the encounter time free (the
 //!   paper: "the encounter time is a free variable"). For the selected point the biased
 //!   trajectory (two targets) and its nonlinear two-target removal are designed as above.
+//!   The paper's statistical step (ΔV99 of candidates by Monte Carlo) needs the Monte Carlo,
+//!   which needs this design: it is [`crate::selection`], above both.
 //! * FOM (20-tcm.md "Statistical model" 1): P_B the Table 4 ellipse as a covariance of
 //!   (B·R, B·T); K the 2 × 3 B·R/B·T rows of K₁; P_v = K⁺ P_B K⁺ᵀ + σ_nc² n̂n̂ᵀ with
 //!   K⁺ = Kᵀ(KKᵀ)⁻¹ and n̂ the null direction of K; FOM = √trace P_v; the implied
@@ -52,6 +54,12 @@ pub enum DesignError {
     /// A scenario value that validation should have caught.
     #[error("scenario: {0}")]
     Scenario(String),
+    /// A launch or arrival epoch that is not a UTC epoch.
+    #[error("scenario")]
+    Epoch(#[from] marsnet_dynamics::time::TimeError),
+    /// A TCM time that is not `L±…`/`E±…`.
+    #[error("scenario")]
+    TcmTime(#[from] crate::scenario::TcmTimeError),
     /// Ephemeris set-up.
     #[error("ephemeris")]
     Ephemeris(#[from] marsnet_dynamics::ephemeris::EphemerisError),
@@ -118,7 +126,8 @@ pub struct BiasSelection {
     pub removal_dv_m_s: f64,
     /// Impact probability of the selected point (check: = `probability`).
     pub impact_probability: f64,
-    /// The statistical step (when `bias.selection_statistical_points` > 0).
+    /// The statistical step (when `bias.selection_statistical_points` > 0), filled in by
+    /// [`crate::selection`]; `None` from [`run_with`].
     pub statistical: Option<StatisticalSelection>,
 }
 
@@ -208,8 +217,8 @@ pub fn injection_covariance_rt(smaa_m: f64, smia_m: f64, theta_rad: f64) -> Matr
 /// The ephemeris used by `tcm`: VSOP87A, or the scenario's SPK kernel, tabulated (Hermite,
 /// `trajectory.ephemeris_step_h`) over the analysis span.
 pub fn ephemeris(sc: &TcmScenario) -> Result<(TabulatedEphemeris, f64, f64), DesignError> {
-    let launch = sc.launch_tdb_s().map_err(DesignError::Scenario)?;
-    let arrival = sc.arrival_tdb_s().map_err(DesignError::Scenario)?;
+    let launch = sc.launch_tdb_s()?;
+    let arrival = sc.arrival_tdb_s()?;
     let pad = 3.0 * 86_400.0 + sc.bias.delta_tca_h.abs() * 3600.0;
     let bodies = [Body::Earth, Body::Mars, Body::Jupiter];
     let (t0, t1, step) = (
@@ -241,19 +250,15 @@ pub fn mu_m3_s2(sc: &TcmScenario) -> [f64; 4] {
 /// What to compute besides the nominal, its partials, the Table 5 bias and the FOM.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Scope {
-    /// Everything `tcm design` reports, including the aimpoint selection.
+    /// Everything `tcm design` reports, including the aimpoint selection on the contour.
     Full,
     /// What `tcm mc` needs (no aimpoint selection).
     MonteCarlo,
 }
 
-/// Run the full design.
-pub fn run(sc: &TcmScenario) -> Result<TcmDesign, DesignError> {
-    let (table, launch, arrival) = ephemeris(sc)?;
-    run_with(sc, &table, launch, arrival, Scope::Full)
-}
-
-/// Run the design with a given ephemeris.
+/// Run the design with a given ephemeris. The statistical step of the aimpoint selection is not
+/// part of it (it runs the Monte Carlo on the design): [`crate::selection`] adds it, and runs
+/// the whole `tcm design`.
 pub fn run_with(
     sc: &TcmScenario,
     eph: &dyn Ephemeris,
@@ -293,7 +298,7 @@ pub fn run_with(
     // Segment STMs between the TCM epochs, the sampled path and the 180° epoch.
     let mut epochs = Vec::with_capacity(sc.tcms.len());
     for m in &sc.tcms {
-        let rt = RelativeTime::parse(&m.time).map_err(DesignError::Scenario)?;
+        let rt = RelativeTime::parse(&m.time)?;
         let t = rt.resolve(launch, nominal.entry_tdb_s);
         if !(t > nominal.t0_tdb_s && t < t_eval) {
             return Err(DesignError::Scenario(format!(
@@ -505,7 +510,7 @@ pub fn run_with(
     );
     let (bias, selection) = (bias?, selection?);
     let theta = nominal.target.x.atan2(nominal.target.y);
-    let mut d = TcmDesign {
+    Ok(TcmDesign {
         selection,
         c3_m2_s2: nominal.c3_m2_s2,
         launch_tdb_s: launch,
@@ -527,22 +532,13 @@ pub fn run_with(
         transfer_180_tdb_s: transfer_180,
         path,
         nominal,
-    };
-    let n_stat = sc.bias.selection_statistical_points;
-    if n_stat > 0 && scope == Scope::Full && d.selection.is_some() {
-        let stat = statistical_selection(
-            sc,
-            &d,
-            &shooter,
-            &k0,
-            n_stat,
-            sc.bias.selection_statistical_samples,
-        )?;
-        if let Some(sel) = d.selection.as_mut() {
-            sel.statistical = Some(stat);
-        }
-    }
-    Ok(d)
+    })
+}
+
+/// K of the start state's velocity, M Φ(t_eval, t0)[:, v]: the linear first guess of a biased
+/// trajectory designed from the nominal's start.
+pub fn start_partials(d: &TcmDesign) -> Matrix3<f64> {
+    d.m * d.phi_eval_start.fixed_view::<6, 3>(0, 3)
 }
 
 fn extend_v(dv: &Vector3<f64>) -> Vector6<f64> {
@@ -620,7 +616,10 @@ fn select_aimpoint(
 /// Nonlinear removal at TCM-1 of a biased aimpoint `b` (B·R, B·T) reached with the time free:
 /// the biased trajectory (two targets from the nominal's start), then the removal back to the
 /// aimpoint with two targets (time free) and with three (B·R, B·T, TCA). Returns (two, three).
-fn removal_for_point(
+///
+/// # Errors
+/// [`DesignError`] when a differential correction does not converge or K is singular.
+pub fn removal_for_point(
     shooter: &Shooter<'_>,
     nominal: &Nominal,
     first: &TcmPartials,
@@ -667,59 +666,6 @@ fn removal_for_point(
         |_| Ok(goal),
     )?;
     Ok((dv2, r3.dv_m_s + dv2))
-}
-
-/// The statistical step of the paper's selection: for `n` contour points centred on the
-/// least-deterministic-ΔV one, the `tcm mc` total ΔV99 (the scenario's Monte Carlo settings,
-/// `samples` samples, the bias of each point as its nonlinear three-target removal), and the
-/// point of least ΔV99.
-fn statistical_selection(
-    sc: &TcmScenario,
-    d: &TcmDesign,
-    shooter: &Shooter<'_>,
-    k0: &Matrix3<f64>,
-    n: usize,
-    samples: usize,
-) -> Result<StatisticalSelection, DesignError> {
-    let sel = d
-        .selection
-        .as_ref()
-        .ok_or_else(|| DesignError::Numerical("no contour to select on".into()))?;
-    let first = d
-        .tcms
-        .first()
-        .ok_or_else(|| DesignError::Scenario("no TCM in the schedule".into()))?;
-    let m = sel.contour.len() as i64;
-    let half = (n / 2) as i64;
-    let trials: Vec<u64> = (0..samples as u64).collect();
-    let quiet = marsnet_stats::ProgressOptions {
-        enabled: false,
-        label: String::new(),
-    };
-    let mut indices = Vec::with_capacity(n);
-    let mut dv99 = Vec::with_capacity(n);
-    for k in -half..=(n as i64 - 1 - half) {
-        let i = (sel.selected as i64 + k).rem_euclid(m) as usize;
-        let (_, dv3) = removal_for_point(shooter, &d.nominal, first, k0, &sel.contour[i], sc)?;
-        let mut dd = d.clone();
-        dd.bias.removal_dv3_m_s = dv3;
-        let run = crate::mc::run(sc, &dd, &trials, &quiet)
-            .map_err(|e| DesignError::Numerical(format!("statistical selection: {e}")))?;
-        indices.push(i);
-        dv99.push(run.results.total_dv_m_s.p99);
-    }
-    let best = dv99
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.total_cmp(b.1))
-        .map(|(j, _)| indices[j])
-        .ok_or_else(|| DesignError::Numerical("no candidates".into()))?;
-    Ok(StatisticalSelection {
-        indices,
-        total_dv99_m_s: dv99,
-        best,
-        samples,
-    })
 }
 
 /// FOM and implied σ_LTOF of the critical-plane injection model.

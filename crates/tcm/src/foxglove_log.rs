@@ -13,6 +13,9 @@ use marsnet_output::scene::{line_strip_entity, log_message, metadata, rgba, sphe
 use marsnet_output::{McapError, McapLog};
 
 use crate::design::TcmDesign;
+use crate::mc::record::SampleRecord;
+use crate::mc::results::McResults;
+use crate::scenario::column_prefix;
 
 /// Scene length unit, m (10⁶ km).
 pub const SCENE_UNIT_M: f64 = 1.0e9;
@@ -34,6 +37,9 @@ fn scaled(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
 }
 
 /// The heliocentric scene of a design.
+///
+/// # Errors
+/// [`EphemerisError`] when a planet's path cannot be looked up.
 pub fn scene(d: &TcmDesign, eph: &dyn Ephemeris) -> Result<SceneUpdate, EphemerisError> {
     let sc_path: Vec<[f64; 3]> = d.path.iter().map(|(_, r)| scaled(r)).collect();
     let (t0, t1) = (
@@ -122,6 +128,9 @@ pub fn scene(d: &TcmDesign, eph: &dyn Ephemeris) -> Result<SceneUpdate, Ephemeri
 }
 
 /// `tcm design`: the scene at t = 0 and the summary lines on `/log`.
+///
+/// # Errors
+/// [`LogError`].
 pub fn write_design(
     log: &mut McapLog,
     d: &TcmDesign,
@@ -166,15 +175,18 @@ pub struct BPlaneMessage {
 
 /// `/tcm/bplane/<prefix>` topic of a TCM.
 pub fn bplane_topic(name: &str) -> String {
-    format!("/tcm/bplane/{}", crate::mc::record::column_prefix(name))
+    format!("/tcm/bplane/{}", column_prefix(name))
 }
 
 /// `tcm mc`: per sample (log_time = sample index × 1 s) `/tcm/sample` and one
 /// `/tcm/bplane/<tcm>` point per TCM; summary lines on `/log` at the end.
+///
+/// # Errors
+/// [`LogError`].
 pub fn write_mc(
     log: &mut McapLog,
-    results: &crate::mc::results::McResults,
-    records: &[crate::mc::record::SampleRecord],
+    results: &McResults,
+    records: &[SampleRecord],
     lines: &[String],
 ) -> Result<(), LogError> {
     let ctx = &results.context;

@@ -4,14 +4,24 @@
 //! * [`scenario`] — the inputs (dates, constants, aimpoint, injection ellipse, bias, TCM
 //!   schedule, Gates model, Monte Carlo settings).
 //! * [`nominal`] — n-body propagation with STMs, B-plane targets, differential correction.
-//! * [`design`] — `tcm design`: nominal, K matrices, bias and its removal, FOM.
+//! * [`design`] — nominal, K matrices, bias and its removal, aimpoint contour, FOM.
 //! * [`gates`] — the Gates maneuver-execution-error model (Table 2).
 //! * [`joint`] — TCM-1/TCM-2 joint ΔV optimization.
 //! * [`covariance`] — user 6 × 6 injection and OD covariances (RTN or EME2000).
-//! * [`mc`] — `tcm mc`: the linear TCM chain per sample, records, Tables 6/10/11.
-//! * [`lincov`] — the linear covariance analysis of the same chain.
-//! * [`summary`] — summary.json of `tcm design`; [`foxglove_log`] — the `tcm` MCAP topics.
+//! * [`chain`] — the linear TCM chain built from a design, shared by:
+//!   [`mc`] (`tcm mc`: per-sample records, Tables 6/10/11) and [`lincov`] (the linear
+//!   covariance analysis of the same chain).
+//! * [`selection`] — the statistical aimpoint selection (Monte Carlo ΔV99 of contour points)
+//!   and the whole `tcm design`.
+//! * [`summary`] — the results of `tcm design`; [`report`], [`tables`], [`plots`],
+//!   [`foxglove_log`] — the report, CSV tables, figures and MCAP topics, from typed results.
+//! * [`study`] — `tcm design` and `tcm mc` on the engine ([`marsnet_engine::Study`]).
+//!
+//! Module layering (each imports only modules before it; none imports one that imports it
+//! back): covariance, gates, joint → scenario → nominal → design → chain → lincov → mc →
+//! selection → summary → report, tables, plots, foxglove_log → study.
 
+pub mod chain;
 pub mod covariance;
 pub mod design;
 pub mod foxglove_log;
@@ -20,5 +30,10 @@ pub mod joint;
 pub mod lincov;
 pub mod mc;
 pub mod nominal;
+pub mod plots;
+pub mod report;
 pub mod scenario;
+pub mod selection;
+pub mod study;
 pub mod summary;
+pub mod tables;

@@ -1,5 +1,5 @@
 //! Linear covariance analysis of the TCM chain (20-tcm.md "Outputs": the cross-check of the
-//! Monte Carlo delivery table), on the same matrices as [`crate::mc::chain`].
+//! Monte Carlo delivery table), on the same matrices as [`crate::chain`].
 //!
 //! Mean μ and covariance P of δX (at t_eval) are propagated through the chain:
 //! * injection: μ = δX_bias, P = Φ₁ (K⁺ P_B K⁺ᵀ + σ_nc² n̂n̂ᵀ) Φ₁ᵀ (or Φ(t_eval, t0) P0 Φᵀ for
@@ -20,8 +20,8 @@
 use marsnet_stats::cubature::gauss_hermite;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
+use crate::chain::Chain;
 use crate::covariance::psd_sqrt3;
-use crate::mc::chain::Chain;
 
 /// Gauss–Hermite points per axis for E[C_Gates(ΔV)].
 pub const GH_POINTS: usize = 21;

@@ -5,7 +5,7 @@
 //! Table 5 bias. Sources per key are in the embedded TOML files.
 
 use marsnet_dynamics::lambert::TransferType;
-use marsnet_dynamics::time::{SECONDS_PER_DAY, parse_utc, tdb_seconds_j2000};
+use marsnet_dynamics::time::{SECONDS_PER_DAY, TimeError, parse_utc, tdb_seconds_j2000};
 use marsnet_scenario::{Invalid, Validate, check};
 use serde::{Deserialize, Serialize};
 
@@ -403,6 +403,24 @@ impl Default for TcmScenario {
     }
 }
 
+/// A TCM `time` that is not of the form `L+10d`, `E-45d`, `E-14h`, `E-30min`, `L+600s`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("`{input}` is not a TCM time like L+10d, E-45d, E-14h, E-30min, L+600s")]
+pub struct TcmTimeError {
+    /// The string as given.
+    pub input: String,
+}
+
+/// Column prefix of a TCM name: its lower-case letters and digits (`TCM-6X` → `tcm6x`); names
+/// the TCM's columns in samples.csv and its MCAP topic and plot files, so the scenario requires
+/// it distinct per TCM.
+pub fn column_prefix(name: &str) -> String {
+    name.chars()
+        .filter(char::is_ascii_alphanumeric)
+        .map(|c| c.to_ascii_lowercase())
+        .collect()
+}
+
 /// A TCM epoch relative to launch or entry.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RelativeTime {
@@ -414,8 +432,13 @@ pub enum RelativeTime {
 
 impl RelativeTime {
     /// Parse `L+10d`, `E-45d`, `E-14h`, `E-30min`, `L+3600s`.
-    pub fn parse(s: &str) -> Result<Self, String> {
-        let bad = || format!("`{s}` is not a TCM time like L+10d, E-45d, E-14h, E-30min, L+600s");
+    ///
+    /// # Errors
+    /// [`TcmTimeError`] for anything else.
+    pub fn parse(s: &str) -> Result<Self, TcmTimeError> {
+        let bad = || TcmTimeError {
+            input: s.to_string(),
+        };
         let t = s.trim();
         let mut chars = t.chars();
         let anchor = chars.next().ok_or_else(bad)?;
@@ -459,17 +482,19 @@ impl RelativeTime {
 
 impl TcmScenario {
     /// The launch epoch, TDB s past J2000.
-    pub fn launch_tdb_s(&self) -> Result<f64, String> {
-        parse_utc(&self.trajectory.launch_utc)
-            .map(tdb_seconds_j2000)
-            .map_err(|e| e.to_string())
+    ///
+    /// # Errors
+    /// [`TimeError`] when `trajectory.launch_utc` is not a UTC epoch.
+    pub fn launch_tdb_s(&self) -> Result<f64, TimeError> {
+        parse_utc(&self.trajectory.launch_utc).map(tdb_seconds_j2000)
     }
 
     /// The arrival epoch (TCA or entry, per `arrival_event`), TDB s past J2000.
-    pub fn arrival_tdb_s(&self) -> Result<f64, String> {
-        parse_utc(&self.trajectory.arrival_utc)
-            .map(tdb_seconds_j2000)
-            .map_err(|e| e.to_string())
+    ///
+    /// # Errors
+    /// [`TimeError`] when `trajectory.arrival_utc` is not a UTC epoch.
+    pub fn arrival_tdb_s(&self) -> Result<f64, TimeError> {
+        parse_utc(&self.trajectory.arrival_utc).map(tdb_seconds_j2000)
     }
 }
 
@@ -495,11 +520,11 @@ impl Validate for TcmScenario {
         let t = &self.trajectory;
         let launch = self.launch_tdb_s();
         if let Err(e) = &launch {
-            out.push(Invalid::new("trajectory.launch_utc", e.clone()));
+            out.push(Invalid::new("trajectory.launch_utc", e.to_string()));
         }
         let arrival = self.arrival_tdb_s();
         if let Err(e) = &arrival {
-            out.push(Invalid::new("trajectory.arrival_utc", e.clone()));
+            out.push(Invalid::new("trajectory.arrival_utc", e.to_string()));
         }
         if let (Ok(l), Ok(a)) = (&launch, &arrival) {
             let days = (a - l) / SECONDS_PER_DAY;
@@ -703,7 +728,7 @@ impl Validate for TcmScenario {
                 out.push(Invalid::new(key("name"), "must not be empty"));
             }
             match (RelativeTime::parse(&m.time), &launch, &arrival) {
-                (Err(e), _, _) => out.push(Invalid::new(key("time"), e)),
+                (Err(e), _, _) => out.push(Invalid::new(key("time"), e.to_string())),
                 (Ok(rt), Ok(l), Ok(a)) => {
                     // Entry is within minutes of TCA; order is checked on the arrival epoch.
                     let t = rt.resolve(*l, *a);
@@ -764,7 +789,7 @@ impl Validate for TcmScenario {
         }
         let mut prefixes = std::collections::HashSet::new();
         for (k, m) in self.tcms.iter().enumerate() {
-            let p = crate::mc::record::column_prefix(&m.name);
+            let p = column_prefix(&m.name);
             if !p.is_empty() && !prefixes.insert(p.clone()) {
                 out.push(Invalid::new(
                     format!("tcm[{k}].name"),

@@ -1,4 +1,5 @@
-//! The `results` of summary.json for `tcm design` (20-tcm.md "summary.json results keys").
+//! The `results` of summary.json for `tcm design` (20-tcm.md "summary.json results keys"):
+//! every number the report and tcms.csv show, derived once here from the design.
 
 use marsnet_dynamics::time::format_utc;
 use serde::Serialize;
@@ -15,8 +16,14 @@ pub struct AimpointSummary {
     pub b_t_km: f64,
     /// Entry epoch, UTC.
     pub entry_epoch_utc: String,
+    /// Entry epoch, days after launch.
+    pub entry_days_after_launch: f64,
     /// Closest approach, UTC.
     pub tca_utc: String,
+    /// |B|, km.
+    pub b_mag_km: f64,
+    /// Entry radius (Mars radius + entry altitude), km.
+    pub entry_radius_km: f64,
     /// B-plane angle from T̂ toward R̂, deg.
     pub bplane_angle_deg: f64,
     /// Latitude of the two-body entry point, deg.
@@ -38,6 +45,8 @@ pub struct BiasSummary {
     pub reference_impact_probability: f64,
     /// Impact-circle radius, km.
     pub impact_radius_km: f64,
+    /// The TCM that removes the bias (the first of the schedule).
+    pub removal_tcm: String,
     /// Deterministic removal ΔV at TCM-1, three targets (nonlinear), m/s.
     pub removal_dv_m_s: f64,
     /// Same with the time free (two targets), m/s.
@@ -111,6 +120,10 @@ pub struct StatisticalSummary {
     pub samples: usize,
     /// The candidate with the least ΔV99.
     pub best: StatisticalCandidate,
+    /// Least total ΔV99 of the candidates, m/s.
+    pub total_dv99_min_m_s: f64,
+    /// Largest total ΔV99 of the candidates, m/s.
+    pub total_dv99_max_m_s: f64,
     /// All candidates.
     pub candidates: Vec<StatisticalCandidate>,
 }
@@ -124,6 +137,8 @@ pub struct TcmSummary {
     pub time: String,
     /// Epoch, UTC.
     pub epoch_utc: String,
+    /// Epoch, days after launch.
+    pub days_after_launch: f64,
     /// K = ∂(B·R, B·T, TCA)/∂v, rows B·R and B·T in km per m/s, TCA in s per m/s; columns
     /// ICRF x, y, z.
     pub k_matrix: [[f64; 3]; 3],
@@ -174,6 +189,7 @@ pub struct DesignSummary {
 pub fn design_summary(sc: &TcmScenario, d: &TcmDesign) -> DesignSummary {
     let n = &d.nominal;
     let b = &d.bias;
+    let days = |t: f64| (t - d.launch_tdb_s) / 86_400.0;
     DesignSummary {
         launch_utc: format_utc(d.launch_tdb_s),
         c3_km2_s2: d.c3_m2_s2 / 1e6,
@@ -186,7 +202,10 @@ pub fn design_summary(sc: &TcmScenario, d: &TcmDesign) -> DesignSummary {
             b_r_km: n.target.x / 1e3,
             b_t_km: n.target.y / 1e3,
             entry_epoch_utc: format_utc(n.entry_tdb_s),
+            entry_days_after_launch: days(n.entry_tdb_s),
             tca_utc: format_utc(n.achieved.z),
+            b_mag_km: n.target.fixed_rows::<2>(0).norm() / 1e3,
+            entry_radius_km: d.r_entry_m / 1e3,
             bplane_angle_deg: d.aimpoint_angle_rad.to_degrees(),
             entry_latitude_deg: n.entry_latitude_rad.to_degrees(),
         },
@@ -197,6 +216,10 @@ pub fn design_summary(sc: &TcmScenario, d: &TcmDesign) -> DesignSummary {
             impact_probability: b.impact_probability,
             reference_impact_probability: sc.bias.reference_impact_probability,
             impact_radius_km: b.impact_radius_m / 1e3,
+            removal_tcm: d
+                .tcms
+                .first()
+                .map_or_else(|| "TCM-1".to_string(), |t| t.name.clone()),
             removal_dv_m_s: b.removal_dv3_m_s.norm(),
             removal_dv_two_targets_m_s: b.removal_dv2_m_s.norm(),
             linear_removal_dv_m_s: b.linear_dv3_m_s.norm(),
@@ -227,9 +250,17 @@ pub fn design_summary(sc: &TcmScenario, d: &TcmDesign) -> DesignSummary {
                         .zip(&st.total_dv99_m_s)
                         .find(|(i, _)| **i == st.best)
                         .map_or(f64::NAN, |(_, v)| *v);
+                    let (lo, hi) = st
+                        .total_dv99_m_s
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                            (a.min(*v), b.max(*v))
+                        });
                     StatisticalSummary {
                         samples: st.samples,
                         best: cand(st.best, best_v),
+                        total_dv99_min_m_s: lo,
+                        total_dv99_max_m_s: hi,
                         candidates: st
                             .indices
                             .iter()
@@ -264,9 +295,7 @@ pub fn design_summary(sc: &TcmScenario, d: &TcmDesign) -> DesignSummary {
         fom_m_s: d.fom.fom_m_s,
         sigma_ltof_days: d.fom.sigma_ltof_s / 86_400.0,
         reference_sigma_ltof_days: sc.injection.reference_sigma_ltof_days,
-        transfer_180_days_after_launch: d
-            .transfer_180_tdb_s
-            .map(|t| (t - d.launch_tdb_s) / 86_400.0),
+        transfer_180_days_after_launch: d.transfer_180_tdb_s.map(days),
         iterations: n.iterations,
         k_matrix_units: "rows B.R, B.T in km per m/s and TCA in s per m/s; columns ICRF x, y, z",
         tcms: d
@@ -277,6 +306,7 @@ pub fn design_summary(sc: &TcmScenario, d: &TcmDesign) -> DesignSummary {
                 name: t.name.clone(),
                 time: c.time.clone(),
                 epoch_utc: format_utc(t.epoch_tdb_s),
+                days_after_launch: days(t.epoch_tdb_s),
                 k_matrix: std::array::from_fn(|i| {
                     std::array::from_fn(|j| t.k[(i, j)] / if i < 2 { 1e3 } else { 1.0 })
                 }),

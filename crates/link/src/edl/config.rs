@@ -1,23 +1,20 @@
 //! Scenario inputs of the EDL model, with the InSight stand-in defaults.
 
+use marsnet_dynamics::Body;
 use marsnet_dynamics::frames::{CartesianState, PlanetRelative};
+use marsnet_dynamics::mars;
 use marsnet_dynamics::trajectory::Tolerances;
-use marsnet_dynamics::{Body, body::SECONDS_PER_DAY};
 use serde::{Deserialize, Serialize};
 
-/// IAU 2015 Mars rotation rate (`W` of [`marsnet_dynamics::mars_orientation`]), deg/day.
-pub const MARS_ROTATION_DEG_PER_DAY: f64 = 350.891_982_443_297;
-
-/// Mars for the EDL model: μ = 42828.37e9 m³/s², R = 3396.19 km, J2 = 1.9555e-3, sidereal
-/// rotation at the IAU 2015 rate (period 360°/350.891982443297° days = 88 642.66 s).
+/// Mars for the EDL model, the set [`mars::INSIGHT_EDL`]: μ = 42828.37e9 m³/s², R = 3396.19
+/// km, J2 = 1.9555e-3, sidereal rotation at the IAU 2015 rate (period 360°/350.891982443297°
+/// days = 88 642.66 s). The scenario's `[edl.body]` table carries these numbers.
 pub fn mars_edl_body() -> Body {
-    Body {
-        mu_m3_s2: 42_828.37e9,
-        radius_m: 3_396_190.0,
-        j2: 1.9555e-3,
-        rotation_period_s: 360.0 / MARS_ROTATION_DEG_PER_DAY * SECONDS_PER_DAY,
-    }
+    mars::INSIGHT_EDL.body()
 }
+
+/// Entry interface radius of the InSight stand-in, m (public: 3522.2 km).
+const INSIGHT_ENTRY_RADIUS_M: f64 = 3_522_200.0;
 
 /// The frame in which the entry speed, flight-path angle and heading are given.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -239,7 +236,7 @@ impl EdlConfig {
             entry: EntryState {
                 lat_deg: 2.4536,
                 lon_deg: 124.1155,
-                altitude_m: 3_522_200.0 - 3_396_190.0,
+                altitude_m: INSIGHT_ENTRY_RADIUS_M - mars::INSIGHT_EDL.radius_m,
                 speed_m_s: 5_500.0,
                 fpa_deg: -12.0,
                 heading_deg: 80.0,
@@ -285,7 +282,7 @@ impl EdlConfig {
 
     /// Check that every input is physical; the message names the field.
     pub fn validate(&self) -> Result<(), String> {
-        self.body.validate()?;
+        self.body.validate().map_err(|e| e.to_string())?;
         let pos = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())

@@ -18,29 +18,26 @@
 //!   6σ of the entry time and interpolated linearly (the station moves ~0.5 km/s, so the error
 //!   is below a metre over 1 s at ~1.5e11 m).
 //! * Series: received power at every grid time (no line of sight: [`NO_SIGNAL_DBM`]), then the
-//!   minimum over the previous `window_s` ([`super::traces::trailing_min`]).
+//!   minimum over the previous `window_s` ([`trailing_min`]).
 //! * Events: the link at the case's own entry, parachute deploy, lander separation,
 //!   touchdown + 1 min and + 5 min; the minimum elevation over [TD, TD + 1 min] and
 //!   [TD, TD + 5 min] at 1 s.
 
-use std::sync::Arc;
-
-use marsnet_atmosphere::{DensityTable, KlModel, PerturbationEnsemble};
+use marsnet_atmosphere::{AtmosphereError, DensityTable, KlModel, PerturbationEnsemble};
+use marsnet_dynamics::ephemeris::TabulatedEphemeris;
 use marsnet_linkbudget::assets::flyby::Flyby;
 use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
 
 use super::draws::{AtmosphereDraw, CaseDraws};
-use super::traces::trailing_min;
+use super::traces::{NO_SIGNAL_DBM, trailing_min};
 use crate::design::LinkDesign;
 use crate::edl::{EdlConfig, EdlError, EdlEvents, ParachuteTrigger, fly_edl};
 use crate::relay::{
     AssetGeometry, AssetPoint, Epoch, LinkSample, RelayAsset, RelayError, Transmitter, evaluate,
 };
-use crate::scenario::{AtmosphereDispersion, LinkScenario};
+use crate::scenario::{AtmosphereDispersion, LinkScenario, McConfig};
 use crate::track::LanderTrack;
-
-/// Received power used for "no line of sight" in the traces, dBm.
-pub const NO_SIGNAL_DBM: f64 = -300.0;
 
 /// Failure of one case.
 #[derive(Debug, thiserror::Error)]
@@ -70,21 +67,52 @@ pub enum CaseError {
         case: u64,
         /// Cause.
         #[source]
-        source: marsnet_atmosphere::AtmosphereError,
+        source: AtmosphereError,
     },
 }
 
-/// The outcome of one case.
-#[derive(Debug, Clone, PartialEq)]
+/// Failure of the set-up shared by the cases.
+#[derive(Debug, thiserror::Error)]
+pub enum SetupError {
+    /// An atmosphere model of the dispersion (`what` names it: `mc.ensembles`, `mc.kl_model`,
+    /// the nominal table).
+    #[error("atmosphere: {what}")]
+    Atmosphere {
+        /// Which model.
+        what: &'static str,
+        /// Cause.
+        #[source]
+        source: AtmosphereError,
+    },
+    /// Antenna patterns or the tabulated station geometry.
+    #[error("relay geometry")]
+    Relay(#[from] RelayError),
+}
+
+/// Serde mirror of [`EdlEvents`] (a record field).
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "EdlEvents")]
+struct EdlEventsDef {
+    entry_s: f64,
+    parachute_s: f64,
+    heatshield_s: f64,
+    legs_s: f64,
+    lander_separation_s: f64,
+    touchdown_s: f64,
+}
+
+/// The outcome of one case: the record a shard stores and `merge` concatenates.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseResult {
     /// Case index.
     pub case: u64,
     /// Its draws.
     pub draws: CaseDraws,
     /// Its event times, s since entry.
+    #[serde(with = "EdlEventsDef")]
     pub events: EdlEvents,
     /// Per asset: minimum received power in the previous window at each grid time, dBm, as
-    /// `f32` (what the shard files store, so merged runs equal unsharded ones bit for bit).
+    /// `f32` (what case_traces.f32 stores).
     pub min_rx_dbm: Vec<Vec<f32>>,
     /// Per asset: received power at the five events (None: no line of sight).
     pub at_events_dbm: Vec<[Option<f64>; 5]>,
@@ -94,31 +122,40 @@ pub struct CaseResult {
     pub min_elevation_5min_deg: Vec<f64>,
 }
 
-/// Everything the cases share.
-pub struct McSetup<'a> {
-    sc: &'a LinkScenario,
-    design: &'a LinkDesign,
-    ep: Epoch<'a>,
+/// Everything the cases share: the nominal design with its ephemeris, the patterns, the
+/// atmosphere models and the tabulated station geometry. Owns what it uses, so it is the
+/// design step of the `link mc` study.
+#[derive(Debug)]
+pub struct McSetup {
+    mc: McConfig,
+    orbiters: usize,
+    flybys: usize,
+    design: LinkDesign,
+    eph: TabulatedEphemeris,
+    entry_tdb_s: f64,
     tx: Transmitter,
     nominal_table: DensityTable,
     ensemble: Option<PerturbationEnsemble>,
     kl: Option<KlModel>,
     /// Station asset points on a 1 s grid from `station_t0_s` (index by asset).
-    station_points: Vec<Option<Arc<Vec<AssetPoint>>>>,
+    station_points: Vec<Option<Vec<AssetPoint>>>,
     station_t0_s: f64,
 }
 
-impl<'a> McSetup<'a> {
-    /// The shared set-up from the nominal design.
+impl McSetup {
+    /// The shared set-up from the nominal `design`, computed on `eph` with the entry epoch
+    /// `entry_tdb_s` (TDB s past J2000).
     ///
     /// # Errors
-    /// Atmosphere models, patterns, station geometry.
+    /// [`SetupError`]: atmosphere models, patterns, station geometry.
     pub fn new(
-        sc: &'a LinkScenario,
-        design: &'a LinkDesign,
-        ep: Epoch<'a>,
-    ) -> Result<Self, RelayError> {
+        sc: &LinkScenario,
+        design: LinkDesign,
+        eph: TabulatedEphemeris,
+        entry_tdb_s: f64,
+    ) -> Result<Self, SetupError> {
         let mc = &sc.mc;
+        let atm = |what| move |source| SetupError::Atmosphere { what, source };
         let ensemble = match mc.atmosphere {
             AtmosphereDispersion::Ensemble => {
                 let sets = mc
@@ -126,49 +163,62 @@ impl<'a> McSetup<'a> {
                     .iter()
                     .map(|n| PerturbationEnsemble::embedded(n))
                     .collect::<Result<Vec<_>, _>>()
-                    .map_err(|e| RelayError::Pattern(format!("mc.ensembles: {e}")))?;
-                Some(
-                    PerturbationEnsemble::concat(&sets)
-                        .map_err(|e| RelayError::Pattern(format!("mc.ensembles: {e}")))?,
-                )
+                    .map_err(atm("mc.ensembles"))?;
+                Some(PerturbationEnsemble::concat(&sets).map_err(atm("mc.ensembles"))?)
             }
             _ => None,
         };
         let kl = match mc.atmosphere {
-            AtmosphereDispersion::Kl => Some(
-                KlModel::embedded(&mc.kl_model)
-                    .map_err(|e| RelayError::Pattern(format!("mc.kl_model: {e}")))?,
-            ),
+            AtmosphereDispersion::Kl => {
+                Some(KlModel::embedded(&mc.kl_model).map_err(atm("mc.kl_model"))?)
+            }
             _ => None,
         };
-        let nominal_table = crate::edl::nominal_atmosphere()
-            .map_err(|e| RelayError::Pattern(format!("nominal atmosphere: {e}")))?;
+        let nominal_table = crate::edl::nominal_atmosphere().map_err(atm("nominal table"))?;
         let pad = 2.0 * mc.entry_time_3sigma_s + 2.0;
         let t0 = design.times_s.first().copied().unwrap_or(0.0) - pad;
         let t1 = design.times_s.last().copied().unwrap_or(0.0) + pad + 600.0;
         let n = ((t1 - t0).ceil() as usize) + 1;
         let grid: Vec<f64> = (0..n).map(|k| t0 + k as f64).collect();
+        let ep = Epoch {
+            eph: &eph,
+            entry_tdb_s,
+        };
         let station_points = design
             .assets
             .iter()
             .map(|a| match a.asset.geometry {
-                AssetGeometry::Station { .. } => {
-                    a.asset.points(ep, &grid).map(|p| Some(Arc::new(p)))
-                }
+                AssetGeometry::Station { .. } => a.asset.points(ep, &grid).map(Some),
                 _ => Ok(None),
             })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
-            sc,
-            design,
-            ep,
+            mc: mc.clone(),
+            orbiters: sc.orbiters.len(),
+            flybys: sc.flybys.len(),
             tx: Transmitter::from_scenario(sc)?,
+            design,
+            eph,
+            entry_tdb_s,
             nominal_table,
             ensemble,
             kl,
             station_points,
             station_t0_s: t0,
         })
+    }
+
+    /// The nominal design the cases disperse.
+    pub fn design(&self) -> &LinkDesign {
+        &self.design
+    }
+
+    /// The ephemeris and entry epoch of the run.
+    pub fn epoch(&self) -> Epoch<'_> {
+        Epoch {
+            eph: &self.eph,
+            entry_tdb_s: self.entry_tdb_s,
+        }
     }
 
     /// Profiles in the pooled ensemble (1 without).
@@ -186,11 +236,11 @@ impl<'a> McSetup<'a> {
     /// The draws of `case`.
     pub fn draws(&self, case: u64) -> CaseDraws {
         CaseDraws::draw(
-            &self.sc.mc,
-            self.sc.mc.seed,
+            &self.mc,
+            self.mc.seed,
             case,
-            self.sc.orbiters.len(),
-            self.sc.flybys.len(),
+            self.orbiters,
+            self.flybys,
             self.profiles(),
             self.kl_modes(),
         )
@@ -256,10 +306,10 @@ impl<'a> McSetup<'a> {
                     AssetGeometry::Orbiter(o) => {
                         let dt = d.orbiter_dt_s.get(io).copied().unwrap_or(0.0);
                         io += 1;
-                        let el = o.mean_elements_at(self.ep.entry_tdb_s);
+                        let el = o.mean_elements_at(self.entry_tdb_s);
                         let n = o.secular_rates().mean_anomaly_rad_s;
                         let o2 = o
-                            .phased_at(el.mean_anomaly_rad - n * dt, self.ep.entry_tdb_s)
+                            .phased_at(el.mean_anomaly_rad - n * dt, self.entry_tdb_s)
                             .map_err(|source| RelayError::Orbiter {
                                 name: asset.name.clone(),
                                 source,
@@ -324,7 +374,7 @@ impl<'a> McSetup<'a> {
                     below_mask: a.below_mask || b.below_mask,
                 })
             }
-            None => asset.point_at(self.ep, t_asset_s),
+            None => asset.point_at(self.epoch(), t_asset_s),
         }
     }
 
@@ -342,7 +392,7 @@ impl<'a> McSetup<'a> {
         let assets = self.assets(&d).map_err(rel)?;
         let times = &self.design.times_s;
         let step = times.get(1).map_or(1.0, |t1| t1 - times[0]);
-        let window = ((self.sc.mc.window_s / step).round() as usize).max(1);
+        let window = ((self.mc.window_s / step).round() as usize).max(1);
         let ev = track.edl.events;
         let td = ev.touchdown_s;
         let event_t = [

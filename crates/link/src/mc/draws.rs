@@ -8,7 +8,7 @@
 //! (a uniformly drawn Mars-GRAM profile, or standard-normal KL coefficients).
 
 use marsnet_stats::TrialStream;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::scenario::{AtmosphereDispersion, McConfig};
 
@@ -30,7 +30,7 @@ pub enum Source {
 }
 
 /// The atmosphere of one case.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum AtmosphereDraw {
     /// Nominal table.
     Nominal,
@@ -41,7 +41,7 @@ pub enum AtmosphereDraw {
 }
 
 /// A flyby's targeting error.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FlybyDraw {
     /// ΔB·R, km.
     pub db_r_km: f64,
@@ -52,7 +52,7 @@ pub struct FlybyDraw {
 }
 
 /// All random inputs of one case.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseDraws {
     /// Atmosphere.
     pub atmosphere: AtmosphereDraw,

@@ -2,12 +2,16 @@
 //! Wallace et al., "Monte Carlo validation", Figs. 11–13, Table 3).
 //!
 //! * [`draws`] — the random inputs of a case, one stream per source from (seed, case).
-//! * [`case`] — one case: dispersed EDL, attitude and assets; trailing-minimum received power
-//!   on the common grid; the link at the case's own events; minimum elevations.
 //! * [`traces`] — trailing minimum and percentile traces (1st, 50th, 99th, worst = 1st −
-//!   beard).
-//! * [`results`] — event-time percentiles and the Table 3 metric table.
-//! * [`record`] — cases.csv and case_traces.f32 (shards merge exactly).
+//!   beard), and the "no signal" level.
+//! * [`case`] — the shared set-up ([`case::McSetup`]) and one case: dispersed EDL, attitude and
+//!   assets; trailing-minimum received power on the common grid; the link at the case's own
+//!   events; minimum elevations. [`case::CaseResult`] is the per-case record of a shard.
+//! * [`results`] — event-time percentiles, the Table 3 metric table and the worst-case time
+//!   below threshold: the typed `results` of summary.json.
+//! * [`record`] — the per-case files cases.csv and case_traces.f32.
+//!
+//! Dependencies point one way: `draws`, `traces` ← `case` ← `results`, `record`.
 //!
 //! Cases run on [`marsnet_stats::run_trials`]: any thread count and any sharding give the same
 //! per-case results, and the aggregates are computed from the cases ordered by index.
@@ -21,35 +25,20 @@ pub mod traces;
 use marsnet_stats::{ProgressOptions, run_trials};
 
 use crate::design::LinkDesign;
-use crate::relay::{Epoch, RelayError};
 use crate::scenario::LinkScenario;
 use case::{CaseError, CaseResult, McSetup};
 use results::McResults;
 
-/// Failure of `link mc`.
-#[derive(Debug, thiserror::Error)]
-pub enum McError {
-    /// Set-up.
-    #[error("Monte Carlo set-up")]
-    Setup(#[from] RelayError),
-    /// A case.
-    #[error(transparent)]
-    Case(#[from] CaseError),
-}
-
-/// Run the cases `cases` (indices) of the scenario around the nominal `design`.
+/// Run the cases `cases` (indices) on the shared `setup`, in parallel, in index order.
 ///
 /// # Errors
-/// [`McError`] (the failing case with the lowest index).
+/// [`CaseError`] (the failing case with the lowest index).
 pub fn run_cases(
-    sc: &LinkScenario,
-    design: &LinkDesign,
-    ep: Epoch<'_>,
+    setup: &McSetup,
     cases: &[u64],
     progress: &ProgressOptions,
-) -> Result<Vec<CaseResult>, McError> {
-    let setup = McSetup::new(sc, design, ep)?;
-    Ok(run_trials(cases, progress, |c| setup.run_case(c))?)
+) -> Result<Vec<CaseResult>, CaseError> {
+    run_trials(cases, progress, |c| setup.run_case(c))
 }
 
 /// The results of ordered cases.

@@ -1,4 +1,5 @@
-//! Per-case files of `link mc`, so shards can be merged into the unsharded result exactly.
+//! The per-case files of `link mc` (user-facing tables; shards are merged from the engine's
+//! records.msgpack, not from these).
 //!
 //! * `cases.csv`: one row per case — its draws, event times, the received power at its events
 //!   per asset (empty: no line of sight) and its minimum elevations. Numbers are written in
@@ -10,8 +11,7 @@
 use std::fmt::Write as _;
 
 use super::case::CaseResult;
-use super::draws::{AtmosphereDraw, CaseDraws, FlybyDraw};
-use crate::edl::EdlEvents;
+use super::draws::AtmosphereDraw;
 
 const MAGIC: &[u8; 8] = b"MNLT0001";
 const EVENTS: [&str; 5] = [
@@ -150,150 +150,4 @@ pub fn traces_bytes(cases: &[CaseResult]) -> Vec<u8> {
         }
     }
     out
-}
-
-/// Read cases.csv and case_traces.f32 back (`source` names them in errors).
-///
-/// # Errors
-/// A message naming the file, line/column or what is inconsistent.
-pub fn read(
-    csv_text: &str,
-    traces: &[u8],
-    names: &[String],
-    orbiters: usize,
-    flybys: usize,
-    source: &str,
-) -> Result<Vec<CaseResult>, String> {
-    let mut lines = csv_text.lines();
-    let header = lines.next().ok_or(format!("{source}/cases.csv: empty"))?;
-    let want = csv_header(names, orbiters, flybys).join(",");
-    if header != want {
-        return Err(format!(
-            "{source}/cases.csv: header does not match this scenario's assets"
-        ));
-    }
-    if traces.len() < 20 || &traces[..8] != MAGIC {
-        return Err(format!(
-            "{source}/case_traces.f32: not a marsnet trace file"
-        ));
-    }
-    let u = |i: usize| {
-        u32::from_le_bytes([traces[i], traces[i + 1], traces[i + 2], traces[i + 3]]) as usize
-    };
-    let (nc, na, nt) = (u(8), u(12), u(16));
-    if traces.len() != 20 + 4 * nc * na * nt || na != names.len() {
-        return Err(format!(
-            "{source}/case_traces.f32: size does not match its header"
-        ));
-    }
-    let mut out = Vec::new();
-    for (li, line) in lines.enumerate() {
-        let f: Vec<&str> = line.split(',').collect();
-        let at = |i: usize| -> Result<f64, String> {
-            let s = f
-                .get(i)
-                .ok_or(format!("{source}/cases.csv line {}: short row", li + 2))?;
-            if s.is_empty() {
-                Ok(f64::NAN)
-            } else {
-                s.parse::<f64>().map_err(|e| {
-                    format!("{source}/cases.csv line {} column {}: {e}", li + 2, i + 1)
-                })
-            }
-        };
-        let opt = |i: usize| at(i).map(|v| (!v.is_nan()).then_some(v));
-        let case: u64 = f[0]
-            .parse()
-            .map_err(|e| format!("{source}/cases.csv line {}: case: {e}", li + 2))?;
-        let atmosphere = match f.get(6).copied().unwrap_or("") {
-            "nominal" => AtmosphereDraw::Nominal,
-            "kl" => AtmosphereDraw::Kl(Vec::new()),
-            s => AtmosphereDraw::Profile(
-                s.strip_prefix("profile-")
-                    .and_then(|k| k.parse().ok())
-                    .ok_or(format!(
-                        "{source}/cases.csv line {}: atmosphere `{s}`",
-                        li + 2
-                    ))?,
-            ),
-        };
-        let mut i = 17;
-        let mut orbiter_dt_s = Vec::new();
-        for _ in 0..orbiters {
-            orbiter_dt_s.push(at(i)?);
-            i += 1;
-        }
-        let mut flyby = Vec::new();
-        for _ in 0..flybys {
-            flyby.push(FlybyDraw {
-                db_r_km: at(i)?,
-                db_t_km: at(i + 1)?,
-                dt_s: at(i + 2)?,
-            });
-            i += 3;
-        }
-        let mut at_events_dbm = Vec::new();
-        let (mut e1, mut e5) = (Vec::new(), Vec::new());
-        for _ in names {
-            let mut a = [None; 5];
-            for (j, slot) in a.iter_mut().enumerate() {
-                *slot = opt(i + j)?;
-            }
-            at_events_dbm.push(a);
-            e1.push(at(i + 5)?);
-            e5.push(at(i + 6)?);
-            i += 7;
-        }
-        let k = out.len();
-        if k >= nc {
-            return Err(format!("{source}: more rows in cases.csv than traces"));
-        }
-        let min_rx_dbm = (0..na)
-            .map(|a| {
-                (0..nt)
-                    .map(|t| {
-                        let o = 20 + 4 * ((k * na + a) * nt + t);
-                        f32::from_le_bytes([traces[o], traces[o + 1], traces[o + 2], traces[o + 3]])
-                    })
-                    .collect()
-            })
-            .collect();
-        out.push(CaseResult {
-            case,
-            draws: CaseDraws {
-                atmosphere,
-                dfpa_deg: at(7)?,
-                dheading_deg: at(8)?,
-                dspeed_m_s: at(9)?,
-                dt_entry_s: at(10)?,
-                aeroshell_cd_factor: at(11)?,
-                parachute_cd_factor: at(12)?,
-                trigger_factor: at(13)?,
-                roll_deg: opt(14)?,
-                wrist_amplitude_deg: at(15)?,
-                wrist_phase_deg: opt(16)?,
-                orbiter_dt_s,
-                flyby,
-            },
-            events: EdlEvents {
-                entry_s: 0.0,
-                parachute_s: at(1)?,
-                heatshield_s: at(2)?,
-                legs_s: at(3)?,
-                lander_separation_s: at(4)?,
-                touchdown_s: at(5)?,
-            },
-            min_rx_dbm,
-            at_events_dbm,
-            min_elevation_1min_deg: e1,
-            min_elevation_5min_deg: e5,
-        });
-    }
-    if out.len() != nc {
-        return Err(format!(
-            "{source}: {} rows in cases.csv, {nc} cases in case_traces.f32",
-            out.len()
-        ));
-    }
-    Ok(out)
 }

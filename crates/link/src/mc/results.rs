@@ -10,11 +10,18 @@
 //!   has no line of sight.
 //! * "Minimum elevation TD → TD + 1 min / + 5 min", deg: the 1st percentile over cases of each
 //!   case's minimum elevation above the lander's horizon in that interval.
+//!
+//! # Time below threshold (per asset)
+//!
+//! Seconds of the timeline at which the worst case (1st percentile − beard) is below the
+//! asset's threshold or has no line of sight: grid samples × grid step.
+
+use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::case::{CaseResult, NO_SIGNAL_DBM};
-use super::traces::{AssetTraces, percentile_traces};
+use super::case::CaseResult;
+use super::traces::{AssetTraces, NO_SIGNAL_DBM, percentile_traces};
 use crate::scenario::LinkScenario;
 
 /// Table 3 metric keys, in the paper's row order.
@@ -61,7 +68,28 @@ pub struct EventTimes {
     pub touchdown: EventPercentiles,
 }
 
-/// Everything `link mc` reports.
+/// The beards of summary.json `beard_db`: the margin below the 1st percentile kept for what
+/// the Monte Carlo does not model, per lander antenna, dB.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Beards {
+    /// Backshell wrap-around patch antenna (before lander separation).
+    pub wpa: f64,
+    /// Lander helix (from lander separation on).
+    pub helix: f64,
+}
+
+/// One asset's worst-case time below threshold (module docs).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BelowThreshold {
+    /// Asset.
+    pub asset: String,
+    /// Seconds of the timeline with the worst case below threshold (or no line of sight).
+    pub worst_below_threshold_s: f64,
+}
+
+/// Everything `link mc` reports: the typed `results` of summary.json (30-link.md: `cases`,
+/// `metrics`). The traces and their time grid feed traces.csv, the figures and run.mcap and
+/// are not part of summary.json.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct McResults {
     /// Cases.
@@ -69,13 +97,39 @@ pub struct McResults {
     /// Seed.
     pub seed: u64,
     /// Trace times, s since entry.
+    #[serde(skip)]
     pub times_s: Vec<f64>,
     /// Per asset traces.
+    #[serde(skip)]
     pub traces: Vec<AssetTraces>,
     /// Event-time percentiles.
+    #[serde(rename = "event_times_s")]
     pub event_times: EventTimes,
     /// Table 3.
     pub metrics: Vec<Metric>,
+    /// The beards subtracted from the 1st percentile.
+    pub beard_db: Beards,
+    /// Trailing-minimum window, s.
+    pub window_s: f64,
+    /// Threshold per asset, dBm.
+    pub thresholds_dbm: BTreeMap<String, f64>,
+    /// Per asset in scenario order: worst-case time below threshold.
+    pub below_threshold: Vec<BelowThreshold>,
+}
+
+/// Seconds of `times_s` at which `worst_dbm` is below `threshold_dbm` or `None` (no signal).
+pub fn worst_below_threshold_s(
+    times_s: &[f64],
+    worst_dbm: &[Option<f64>],
+    threshold_dbm: f64,
+) -> f64 {
+    let step = times_s.get(1).map_or(1.0, |t1| t1 - times_s[0]);
+    let n = worst_dbm
+        .iter()
+        .zip(times_s)
+        .filter(|(w, _)| w.is_none_or(|w| w < threshold_dbm))
+        .count();
+    n as f64 * step
 }
 
 fn pcts(v: &[f64]) -> EventPercentiles {
@@ -157,12 +211,33 @@ pub fn results(
             value: p1(&col(&|c| c.min_elevation_5min_deg[k])),
         });
     }
+    let below_threshold = traces
+        .iter()
+        .map(|t| BelowThreshold {
+            asset: t.asset.clone(),
+            worst_below_threshold_s: worst_below_threshold_s(
+                times_s,
+                &t.worst_dbm,
+                t.threshold_dbm,
+            ),
+        })
+        .collect();
     McResults {
         cases: cases.len(),
         seed: mc.seed,
         times_s: times_s.to_vec(),
+        thresholds_dbm: traces
+            .iter()
+            .map(|t| (t.asset.clone(), t.threshold_dbm))
+            .collect(),
+        below_threshold,
         traces,
         event_times,
         metrics,
+        beard_db: Beards {
+            wpa: mc.beard_wpa_db,
+            helix: mc.beard_helix_db,
+        },
+        window_s: mc.window_s,
     }
 }

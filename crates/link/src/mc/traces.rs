@@ -5,14 +5,14 @@
 //! * [`percentile_traces`]: at each grid time, the 1st, 50th and 99th percentiles (Hyndman &
 //!   Fan type 7, [`marsnet_stats::percentiles`]) of the cases' trailing minima, and the worst
 //!   case = 1st percentile − beard (WPA beard before the median lander separation, helix beard
-//!   after). Times where the percentile is "no signal" ([`super::case::NO_SIGNAL_DBM`]) are
-//!   `None`.
+//!   after). Times where the percentile is "no signal" ([`NO_SIGNAL_DBM`]) are `None`.
 
 use std::collections::VecDeque;
 
 use serde::Serialize;
 
-use super::case::NO_SIGNAL_DBM;
+/// Received power used for "no line of sight" in the traces, dBm (it stands for −∞).
+pub const NO_SIGNAL_DBM: f64 = -300.0;
 
 /// Minimum over the trailing window of `window` samples (including the current one).
 pub fn trailing_min(x: &[f64], window: usize) -> Vec<f64> {

@@ -263,7 +263,7 @@ mod tests {
     use super::*;
     use marsnet_dynamics::bplane::{bplane, inbound_state_at_radius};
 
-    const MU: f64 = 42_828.37e9;
+    const MU: f64 = marsnet_dynamics::mars::GM_MARS_SYSTEM_M3_S2;
     /// 2018-11-26T19:53 TDB ≈ InSight's entry, TDB s past J2000.
     const T_P: f64 = 596_534_000.0;
 

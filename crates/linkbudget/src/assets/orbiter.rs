@@ -57,25 +57,29 @@
 //! sun-synchronous condition (≈ 92.6°). Its argument of periapsis is *frozen* (MRO flies a
 //! J3-frozen orbit; with J2 alone ω would drift ≈ −5.6°/day), see [`Orbiter::with_frozen_argp`].
 //! Gravity: [`OrbiterGravity::mars`] (μ = 42 828.37 km³/s², J2 = 1960.45e-6 at R = 3396.19 km;
-//! NASA/NSSDC Mars fact sheet, IAU 2015 equatorial radius).
+//! NASA/NSSDC Mars fact sheet, IAU 2015 equatorial radius: the set
+//! [`marsnet_dynamics::mars::NSSDC_ORBITER`]).
 //!
 //! SI units: m, s, rad (hours only where the name says `_hours`).
 
 use marsnet_dynamics::conics::{Elements, solve_kepler, state_from_elements};
+use marsnet_dynamics::mars::{self, MarsConstants};
 use marsnet_dynamics::mars_orientation::{
     ROTATION_RATE_RAD_S, icrf_to_body_fixed, mean_pole_unit_icrf,
 };
+use marsnet_dynamics::time::SECONDS_PER_DAY;
 use nalgebra::{Matrix3, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{PI, TAU};
 
 /// Mars's mean motion about the Sun, 2π / (686.98 d), rad/s: the nodal rate of a
-/// sun-synchronous Mars orbit.
-pub const MARS_SUN_SYNCHRONOUS_RATE_RAD_S: f64 = TAU / (686.98 * 86_400.0);
+/// sun-synchronous Mars orbit ([`mars::SIDEREAL_ORBIT_PERIOD_DAYS`]).
+pub const MARS_SUN_SYNCHRONOUS_RATE_RAD_S: f64 =
+    TAU / (mars::SIDEREAL_ORBIT_PERIOD_DAYS * SECONDS_PER_DAY);
 
-/// Mars mean (volumetric) radius, m (IAU 2015, Archinal et al. 2018, Table 5), the reference
-/// of the MRO stand-in altitudes.
-pub const MARS_MEAN_RADIUS_M: f64 = 3_389_500.0;
+/// Mars mean (volumetric) radius, m ([`mars::IAU2015_MEAN_RADIUS_M`]), the reference of the
+/// MRO stand-in altitudes.
+pub const MARS_MEAN_RADIUS_M: f64 = mars::IAU2015_MEAN_RADIUS_M;
 
 /// Errors of the orbiter model.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -152,13 +156,19 @@ pub struct OrbiterGravity {
 }
 
 impl OrbiterGravity {
-    /// Mars: μ = 42 828.37 km³/s², J2 = 1960.45e-6 at R = 3396.19 km (module docs).
-    pub fn mars() -> Self {
+    /// The μ, J2 and J2 reference radius of a named Mars set.
+    pub const fn of(set: &MarsConstants) -> Self {
         Self {
-            mu_m3_s2: 42_828.37e9,
-            j2: 1960.45e-6,
-            j2_radius_m: crate::visibility::MARS_EQUATORIAL_RADIUS_M,
+            mu_m3_s2: set.mu_m3_s2,
+            j2: set.j2,
+            j2_radius_m: set.radius_m,
         }
+    }
+
+    /// Mars: μ = 42 828.37 km³/s², J2 = 1960.45e-6 at R = 3396.19 km
+    /// ([`mars::NSSDC_ORBITER`]; module docs).
+    pub const fn mars() -> Self {
+        Self::of(&mars::NSSDC_ORBITER)
     }
 }
 

@@ -7,9 +7,9 @@ use plotters::prelude::*;
 use plotters::style::FontTransform;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::draw::{DrawResult, Figure, Fonts, color, draw_legend_sample};
+use super::color_scale::ColorScale;
 use super::font::{font, text_size};
-use super::grid::ColorScale;
+use super::paint::{DrawResult, Fonts, color, draw_legend_sample};
 use super::scale::{Ticks, linear_ticks};
 use super::{Rgb, SeriesStyle};
 
@@ -126,17 +126,17 @@ impl Key {
         }
     }
 
-    /// Draws the key on `root` beside the plot whose area spans the root pixel rows
-    /// `by..by + ph`.
+    /// Draws the key on `root` (a figure `figure_width_px` wide, fonts `f`) beside the plot
+    /// whose area spans the root pixel rows `by..by + ph`.
     pub(crate) fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
-        fig: &Figure,
+        f: &Fonts,
+        figure_width_px: u32,
         (by, ph): (i32, u32),
         dash: i32,
     ) -> DrawResult<DB::ErrorType> {
-        let f = &fig.fonts;
-        let x0 = fig.layout.width as i32 - self.width as i32 + self.gap;
+        let x0 = figure_width_px as i32 - self.width as i32 + self.gap;
         let x1 = x0 + self.sample_w;
         let ink = RGBColor(20, 20, 20);
         let text = |size: f64, h: HPos| {

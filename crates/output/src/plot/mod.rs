@@ -35,19 +35,22 @@
 
 use std::path::{Path, PathBuf};
 
+mod color_scale;
 mod contour;
 mod draw;
 mod font;
 mod grid;
 mod key;
+mod paint;
 mod scale;
 #[cfg(test)]
 mod tests;
 
+pub use color_scale::{ColorScale, VIRIDIS};
 pub use contour::contour_lines;
 pub use draw::plot_area_px;
 pub use font::FONT_FAMILY;
-pub use grid::{ColorScale, Contours, GridCells, GridChart, VIRIDIS, render_grid};
+pub use grid::{Contours, GridCells, GridChart, render_grid};
 pub use scale::{AxisRanges, axis_ranges};
 
 /// An sRGB colour.
@@ -196,7 +199,7 @@ pub enum Aspect {
     Auto,
     /// One unit of x spans the same length as one unit of y.
     Equal,
-    /// x = longitude [deg], y = latitude [deg]: one degree of longitude is drawn `cos(lat0)` as
+    /// x = longitude \[deg\], y = latitude \[deg\]: one degree of longitude is drawn `cos(lat0)` as
     /// long as one degree of latitude (a local map to scale).
     LatLon {
         /// Reference latitude in degrees (typically the map centre).
@@ -272,7 +275,7 @@ impl Band {
 pub struct Chart {
     /// Title on top (empty = none).
     pub title: String,
-    /// x-axis label, with units, e.g. "time [s]".
+    /// x-axis label, with units, e.g. "time \[s\]".
     pub x_label: String,
     /// y-axis label, with units.
     pub y_label: String,

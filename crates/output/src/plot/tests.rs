@@ -536,7 +536,7 @@ fn demo() {
 /// inner corner at a reversal spikes far off the line).
 #[test]
 fn wide_lines_split_at_sharp_turns() {
-    use super::draw::split_sharp_turns;
+    use super::paint::split_sharp_turns;
     // The pixel path of a margin series that dropped 30 dB in one step (seen in a PNG).
     let p = vec![(419, 138), (420, 138), (420, 137), (421, 378), (422, 378)];
     let pieces = split_sharp_turns(p);

@@ -17,10 +17,9 @@ use marsnet_dynamics::sphere::LatLon;
 use marsnet_stats::{ProgressOptions, first_order_saltelli, run_trials, total_effect_jansen};
 use serde::Serialize;
 
-use super::draws::{Draws, Source};
-use super::record::{TrialRecord, TrialStatus};
-use super::trial::McSetup;
-use super::trial_record;
+use crate::mc::draws::{Draws, Source};
+use crate::mc::record::{TrialRecord, TrialStatus};
+use crate::mc::trial::{McSetup, trial_record};
 
 /// The decomposition for one source.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -85,7 +84,7 @@ pub fn b_seed(seed: u64) -> u64 {
 
 /// Run the decomposition with `samples` samples.
 pub fn run(
-    setup: &McSetup<'_>,
+    setup: &McSetup,
     nominal: &[LatLon],
     seed: u64,
     samples: usize,

@@ -1,17 +1,16 @@
-//! Per-trial records and their CSV form (`trials.csv`), the unit that shards are merged from.
-//!
-//! Every number is written in Rust's shortest round-trip form and read back exactly, so the
-//! statistics of merged shards equal those of the unsharded run bit for bit.
+//! Per-trial records, the unit that shards are merged from (serde: the engine keeps a shard's
+//! records in `records.msgpack`, bit for bit), and their CSV form (`trials.csv`, every number
+//! in Rust's shortest round-trip form).
 
 use std::fmt::Write as _;
 
 use marsnet_dynamics::sphere::LatLon;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-use super::draws::{AtmosphereDraw, Draws};
+use crate::mc::draws::{AtmosphereDraw, Draws};
 
 /// How a trial ended.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum TrialStatus {
     /// Every probe landed.
@@ -33,7 +32,7 @@ impl TrialStatus {
 }
 
 /// One trial's results and inputs.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TrialRecord {
     /// Trial index.
     pub trial: u64,
@@ -161,88 +160,4 @@ pub fn to_csv(probes: &[String], records: &[TrialRecord]) -> String {
         s.push('\n');
     }
     s
-}
-
-/// Parse `trials.csv` written by [`to_csv`]; `source` names the file in errors.
-pub fn from_csv(text: &str, source: &str) -> Result<(Vec<String>, Vec<TrialRecord>), String> {
-    let mut lines = text.lines();
-    let header = lines
-        .next()
-        .ok_or_else(|| format!("{source}: empty file"))?;
-    let cols: Vec<&str> = header.split(',').collect();
-    let probes: Vec<String> = cols
-        .iter()
-        .filter_map(|c| c.strip_prefix("lat_").and_then(|c| c.strip_suffix("_deg")))
-        .map(str::to_string)
-        .collect();
-    if csv_header(&probes) != header {
-        return Err(format!(
-            "{source}: not a marsnet target mc trials.csv (unexpected header)"
-        ));
-    }
-    let n = probes.len();
-    let mut out = Vec::new();
-    for (i, line) in lines.enumerate() {
-        let lineno = i + 2;
-        let (fields, message) = match line.find(",\"") {
-            Some(q) => (&line[..q], line[q + 2..].trim_end_matches('"').to_string()),
-            None => return Err(format!("{source}, line {lineno}: missing message column")),
-        };
-        let f: Vec<&str> = fields.split(',').collect();
-        let expected = 7 + 2 * n + 3 + 2 * n;
-        if f.len() != expected {
-            return Err(format!(
-                "{source}, line {lineno}: {} fields, expected {expected}",
-                f.len()
-            ));
-        }
-        let p = |k: usize| -> Result<f64, String> {
-            if f[k].is_empty() {
-                Ok(f64::NAN)
-            } else {
-                f[k].parse::<f64>().map_err(|e| {
-                    format!(
-                        "{source}, line {lineno}, column {}: `{}`: {e}",
-                        cols[k], f[k]
-                    )
-                })
-            }
-        };
-        let status = match f[1] {
-            "ok" => TrialStatus::Ok,
-            "missed" => TrialStatus::Missed,
-            "failed" => TrialStatus::Failed,
-            other => return Err(format!("{source}, line {lineno}: unknown status `{other}`")),
-        };
-        let mut sites = Vec::new();
-        if status == TrialStatus::Ok {
-            for k in 0..n {
-                sites.push([p(7 + 2 * k)?, p(8 + 2 * k)?]);
-            }
-        }
-        let base = 7 + 2 * n;
-        out.push(TrialRecord {
-            trial: f[0]
-                .parse()
-                .map_err(|e| format!("{source}, line {lineno}: trial index: {e}"))?,
-            status,
-            center_error_km: p(2)?,
-            shape_error_km: p(3)?,
-            min_separation_km: p(4)?,
-            max_separation_km: p(5)?,
-            avg_separation_km: p(6)?,
-            sites_deg: sites,
-            atm_profile: f[base]
-                .parse()
-                .map_err(|e| format!("{source}, line {lineno}: atm_profile: {e}"))?,
-            dfpa_deg: p(base + 1)?,
-            dspeed_m_s: p(base + 2)?,
-            beta_factor: (0..n).map(|k| p(base + 3 + k)).collect::<Result<_, _>>()?,
-            vj_factor: (0..n)
-                .map(|k| p(base + 3 + n + k))
-                .collect::<Result<_, _>>()?,
-            message,
-        });
-    }
-    Ok((probes, out))
 }

@@ -8,7 +8,9 @@
 use marsnet_stats::Summary;
 use serde::Serialize;
 
-use super::record::{TrialRecord, TrialStatus};
+use crate::design::DesignResult;
+use crate::mc::decompose::Decomposition;
+use crate::mc::record::{TrialRecord, TrialStatus};
 
 /// Trial counts by outcome.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -132,4 +134,18 @@ pub fn results(nominal: &[NominalSite], records: &[TrialRecord]) -> McResults {
             .collect(),
         nominal_network: nominal.to_vec(),
     }
+}
+
+/// The `results` of `summary.json` for `target mc`: the statistics of [`McResults`], the
+/// designed network every trial flies, and the variance decomposition when one was run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TargetMcResults {
+    /// Statistics over the trials (written at the top level of `results`).
+    #[serde(flatten)]
+    pub stats: McResults,
+    /// The designed network (Table 2) that every trial flies.
+    pub network: DesignResult,
+    /// Which dispersion drives the network error (`mc.decompose_trials` > 0, unsharded only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub decomposition: Option<Decomposition>,
 }

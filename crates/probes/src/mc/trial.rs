@@ -9,10 +9,12 @@ use marsnet_dynamics::sphere::LatLon;
 use nalgebra::Vector3;
 use serde::Serialize;
 
-use super::draws::{AtmosphereDraw, Draws};
 use crate::delivery::{Carrier, Delivery, Outcome};
 use crate::design::DesignResult;
 use crate::error::TargetError;
+use crate::mc::draws::{AtmosphereDraw, Draws};
+use crate::mc::record::{TrialRecord, TrialStatus};
+use crate::network::network_errors;
 use crate::scenario::{AtmosphereDispersion, McConfig, Models};
 
 /// One probe of the network as the Monte Carlo flies it.
@@ -30,9 +32,10 @@ pub struct NetworkProbe {
 
 /// Everything the trials share.
 #[derive(Debug)]
-pub struct McSetup<'m> {
-    /// Nominal models (the scenario's).
-    pub models: &'m Models,
+pub struct McSetup {
+    /// Nominal models (the scenario's), owned so that the setup can be held by a study's
+    /// design.
+    pub models: Models,
     /// The network, probe by probe, pairs adjacent.
     pub probes: Vec<NetworkProbe>,
     /// Pooled perturbation ensembles (for `ensemble`).
@@ -55,14 +58,10 @@ pub enum TrialFailure {
     Failed(TargetError),
 }
 
-impl<'m> McSetup<'m> {
+impl McSetup {
     /// Set up from the scenario's models, the designed network and the configuration (loads
     /// the embedded ensembles or KL model the configuration names).
-    pub fn new(
-        models: &'m Models,
-        design: &DesignResult,
-        cfg: &McConfig,
-    ) -> Result<Self, TargetError> {
+    pub fn new(models: Models, design: &DesignResult, cfg: &McConfig) -> Result<Self, TargetError> {
         let mut probes = Vec::new();
         for (k, p) in design.pairs.iter().enumerate() {
             for (s, name) in [(1.0, p.name.clone()), (-1.0, format!("-{}", p.name))] {
@@ -192,7 +191,7 @@ impl<'m> McSetup<'m> {
 
     /// Fly the network with these inputs; landing sites in probe order.
     pub fn fly(&self, draws: &Draws) -> Result<Vec<LatLon>, TrialFailure> {
-        let m = self.models;
+        let m = &self.models;
         let atmosphere = self
             .atmosphere(&draws.atmosphere)
             .map_err(TrialFailure::Failed)?;
@@ -233,4 +232,50 @@ impl<'m> McSetup<'m> {
         }
         Ok(sites)
     }
+}
+
+/// Evaluate one trial into its record.
+pub fn trial_record(setup: &McSetup, nominal: &[LatLon], draws: &Draws, trial: u64) -> TrialRecord {
+    let mut rec = TrialRecord::new(trial, draws);
+    match setup.fly(draws) {
+        // Metrics from the sites as recorded (deg), so they are reproducible from trials.csv
+        // and an undispersed trial matches the nominal network bit for bit.
+        Ok(sites) => match network_errors(
+            nominal,
+            &sites
+                .iter()
+                .map(|s| LatLon::from_deg(s.lat_deg(), s.lon_deg()))
+                .collect::<Vec<_>>(),
+            setup.models.body.radius_m,
+        ) {
+            Some(e) => {
+                rec.center_error_km = e.center_error_m / 1000.0;
+                rec.shape_error_km = e.shape_error_m / 1000.0;
+                rec.min_separation_km = e.min_separation_m / 1000.0;
+                rec.max_separation_km = e.max_separation_m / 1000.0;
+                rec.avg_separation_km = e.avg_separation_m / 1000.0;
+                rec.sites_deg = sites.iter().map(|s| [s.lat_deg(), s.lon_deg()]).collect();
+            }
+            None => {
+                rec.status = TrialStatus::Failed;
+                rec.message = "network has fewer than two probes".into();
+            }
+        },
+        Err(TrialFailure::Missed { probe }) => {
+            rec.status = TrialStatus::Missed;
+            rec.message = format!("probe {probe} missed the planet");
+        }
+        Err(TrialFailure::Failed(e)) => {
+            rec.status = TrialStatus::Failed;
+            let mut m = e.to_string();
+            let mut src = std::error::Error::source(&e);
+            while let Some(s) = src {
+                m.push_str(": ");
+                m.push_str(&s.to_string());
+                src = s.source();
+            }
+            rec.message = m;
+        }
+    }
+    rec
 }

@@ -1,26 +1,25 @@
 //! `tcm mc`: the statistical ΔV and delivery Monte Carlo through the TCM schedule (Raofi
 //! Tables 6, 10, 11; 20-tcm.md "Statistical model").
 //!
-//! * [`chain`] — the linear chain in target space, one sample at a time.
-//! * [`record`] — per-sample records and `samples.csv`.
+//! * [`record`] — per-sample records (serde: the unit that shards are merged from).
 //! * [`results`] — the statistics, recomputable from the records (merging shards).
 //!
-//! The nominal and its STMs come from [`crate::design`] once; each sample is a handful of
+//! Each sample runs the linear chain of [`crate::chain`] (target space, one sample at a time);
+//! the nominal and its STMs come from [`crate::design`] once; each sample is a handful of
 //! 3 × 3 and 6 × 3 products. Every sample draws from its own stream
 //! `TrialStream::new(seed, sample)` and the runner keeps sample order, so results are identical
 //! for any thread count and any sharding.
 
-pub mod chain;
 pub mod record;
 pub mod results;
 
 use marsnet_stats::{ProgressOptions, StatsError, TrialStream, run_trials};
 
+use crate::chain::{Chain, ChainError};
 use crate::design::TcmDesign;
 use crate::joint::JointError;
 use crate::lincov;
 use crate::scenario::TcmScenario;
-use chain::{Chain, ChainError};
 use record::{SampleRecord, TcmRecord};
 use results::{Delivery, McContext, McResults};
 
@@ -50,6 +49,9 @@ pub struct McRun {
 }
 
 /// The context of the statistics: deterministic chain, LinCov, Table 11 inputs.
+///
+/// # Errors
+/// [`McError`] when the deterministic chain or a LinCov ellipse fails.
 pub fn context(sc: &TcmScenario, d: &TcmDesign, chain: &Chain) -> Result<McContext, McError> {
     let mut det = Vec::new();
     chain.run(None, &mut det)?;
@@ -93,6 +95,9 @@ pub fn context(sc: &TcmScenario, d: &TcmDesign, chain: &Chain) -> Result<McConte
 }
 
 /// One sample.
+///
+/// # Errors
+/// [`JointError`] when the TCM-1/TCM-2 joint optimization fails for this sample.
 pub fn sample(chain: &Chain, seed: u64, i: u64) -> Result<SampleRecord, JointError> {
     let mut s = TrialStream::new(seed, i);
     let mut out = Vec::with_capacity(chain.tcms.len());
@@ -103,7 +108,11 @@ pub fn sample(chain: &Chain, seed: u64, i: u64) -> Result<SampleRecord, JointErr
     })
 }
 
-/// Run the samples `trials` (all of them, or one shard's).
+/// Run the samples `trials` (all of them, or one shard's) in one call: chain, context,
+/// samples on rayon (progress per `progress`), statistics.
+///
+/// # Errors
+/// [`McError`].
 pub fn run(
     sc: &TcmScenario,
     d: &TcmDesign,

@@ -13,7 +13,7 @@
 //!   circle B_imp (quadrature, as the paper's "using mean delivery and sigmas"); after the last
 //!   TCM, the probability that γ_E leaves the corridor (Gaussian, sample mean and σ). The
 //!   sample fractions are reported beside. Injection: the design's biased-aimpoint probability.
-//!   NNIP = Σ P(i) Q(i+1) against the 1e-2 requirement.
+//!   NNIP = Σ P(i) Q(i+1) against the 1e-2 requirement ([`NNIP_REQUIREMENT`]).
 
 use marsnet_stats::{
     CovarianceEllipse, StatsError, Summary, gaussian_disc_probability, normal_outside, percentiles,
@@ -83,7 +83,9 @@ impl Delivery {
     }
 }
 
-/// What the statistics need besides the records (stored in summary.json for merging).
+/// What the statistics need besides the records, from the design (in summary.json beside
+/// the statistics; the report, the figures and run.mcap read the aimpoint, impact radius and
+/// corridor from here).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct McContext {
     /// TCM names.
@@ -148,6 +150,12 @@ pub struct TcmStats {
     pub delivery: Delivery,
     /// Delivery after this TCM (LinCov).
     pub lincov: Delivery,
+    /// Whether the Monte Carlo σγ_E means something: the 3σ delivery ellipse fits inside the
+    /// impact circle (3 SMAA < impact radius); the paper prints N/A for TCM-1 and TCM-2, the
+    /// report prints `n/a` when false.
+    pub sigma_fpa_valid: bool,
+    /// The same for the LinCov delivery.
+    pub lincov_sigma_fpa_valid: bool,
     /// P(i): impact probability after this TCM (last TCM: outside the entry corridor).
     pub impact_probability: f64,
     /// The sample fraction of the same event.
@@ -205,9 +213,15 @@ pub struct McResults {
     pub nnip_total: f64,
     /// Planetary-protection requirement on the total.
     pub nnip_requirement: f64,
+    /// Whether the total meets it (`nnip_total <= nnip_requirement`).
+    pub nnip_met: bool,
     /// Inputs of the statistics.
     pub context: McContext,
 }
+
+/// The planetary-protection requirement on the total non-nominal impact probability (Raofi
+/// Table 11).
+pub const NNIP_REQUIREMENT: f64 = 1e-2;
 
 /// Delivery statistics of column `k` of the records.
 fn delivery_of(records: &[SampleRecord], k: usize) -> Result<Delivery, StatsError> {
@@ -240,6 +254,9 @@ fn delivery_of(records: &[SampleRecord], k: usize) -> Result<Delivery, StatsErro
 }
 
 /// Compute the statistics.
+///
+/// # Errors
+/// [`StatsError`] for fewer than two records or a degenerate covariance.
 pub fn results(ctx: &McContext, records: &[SampleRecord]) -> Result<McResults, StatsError> {
     if records.len() < 2 {
         return Err(StatsError::Empty);
@@ -289,6 +306,8 @@ pub fn results(ctx: &McContext, records: &[SampleRecord]) -> Result<McResults, S
             (p, inside as f64 / n as f64)
         };
         let q = ctx.q_next.get(k).copied().unwrap_or(0.0);
+        let lincov = ctx.lincov.get(k).copied().unwrap_or(delivery);
+        let fpa_valid = |d: &Delivery| 3.0 * d.smaa_km < ctx.impact_radius_km;
         tcms.push(TcmStats {
             name: ctx.names[k].clone(),
             location: ctx.locations.get(k).cloned().unwrap_or_default(),
@@ -300,7 +319,9 @@ pub fn results(ctx: &McContext, records: &[SampleRecord]) -> Result<McResults, S
             },
             executed_fraction: mags.iter().filter(|&&m| m > 0.0).count() as f64 / n as f64,
             delivery,
-            lincov: ctx.lincov.get(k).copied().unwrap_or(delivery),
+            lincov,
+            sigma_fpa_valid: fpa_valid(&delivery),
+            lincov_sigma_fpa_valid: fpa_valid(&lincov),
             impact_probability: p,
             impact_fraction: frac,
             q_next: q,
@@ -337,7 +358,8 @@ pub fn results(ctx: &McContext, records: &[SampleRecord]) -> Result<McResults, S
         },
         tcms,
         nnip_total,
-        nnip_requirement: 1e-2,
+        nnip_requirement: NNIP_REQUIREMENT,
+        nnip_met: nnip_total <= NNIP_REQUIREMENT,
         context: ctx.clone(),
     })
 }

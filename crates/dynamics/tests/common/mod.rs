@@ -1,0 +1,63 @@
+//! Shared set-up of the DE421 validation tests: the committed reference table.
+#![allow(dead_code)]
+
+use marsnet_dynamics::ephemeris::Body;
+use nalgebra::Vector3;
+
+/// One row of the committed DE421 reference table.
+pub struct De421Row {
+    /// TDB Julian date.
+    pub jd_tdb: f64,
+    /// Earth or Mars.
+    pub body: Body,
+    /// Heliocentric ICRF position, m.
+    pub r_m: Vector3<f64>,
+    /// Heliocentric ICRF velocity, m/s.
+    pub v_m_s: Vector3<f64>,
+}
+
+/// `crates/dynamics/tests/data/de421_earth_mars.csv` (made by
+/// `scripts/de421/make_reference.py`), in SI.
+pub fn de421_reference() -> Vec<De421Row> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/de421_earth_mars.csv"
+    );
+    let text = std::fs::read_to_string(path).expect("read DE421 table");
+    let mut rows = Vec::new();
+    for line in text.lines() {
+        if line.starts_with('#') || line.starts_with("jd_tdb") || line.trim().is_empty() {
+            continue;
+        }
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 8, "bad line {line}");
+        let num = |i: usize| -> f64 { f[i].parse().expect("number") };
+        let body = match f[1] {
+            "earth" => Body::Earth,
+            "mars" => Body::Mars,
+            other => panic!("unknown body {other}"),
+        };
+        rows.push(De421Row {
+            jd_tdb: num(0),
+            body,
+            r_m: Vector3::new(num(2), num(3), num(4)) * 1e3,
+            v_m_s: Vector3::new(num(5), num(6), num(7)) * 1e3,
+        });
+    }
+    rows
+}
+
+/// The environment variable naming JPL's `de421.bsp`.
+pub const DE421_ENV: &str = "MARSNET_DE421_BSP";
+
+/// The kernel's path from [`DE421_ENV`]; panics (the test fails) when it is not set.
+pub fn de421_kernel() -> std::path::PathBuf {
+    match std::env::var_os(DE421_ENV) {
+        Some(p) if !p.is_empty() => std::path::PathBuf::from(p),
+        _ => panic!(
+            "{DE421_ENV} is not set: this test needs JPL's de421.bsp. Run \
+             `{DE421_ENV}=$(python scripts/de421/bsp_path.py) cargo test --release -p \
+             marsnet-dynamics -- --include-ignored` (pip install -r scripts/requirements-ci.txt)"
+        ),
+    }
+}

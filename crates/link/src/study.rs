@@ -1,0 +1,208 @@
+//! `marsnet link design` and `marsnet link mc` as engine studies ([`marsnet_engine::Study`]):
+//! the engine loads the scenario, runs the cases of the shard, commits the output folder and
+//! merges shards; these impls say what is computed and written.
+//!
+//! * [`Design`] — the nominal design ([`crate::design::run`]); results
+//!   [`DesignSummary`]; files events.csv, links.csv, dte.csv, sub_mars_point.csv,
+//!   phasing_map.csv, marco_map.csv, run.mcap topics, the design figures.
+//! * [`Mc`] — design step: ephemeris, nominal design and the shared [`McSetup`] (which owns
+//!   both); one trial = [`McSetup::run_case`]; results [`McResults`] from the cases in index
+//!   order; files traces.csv, metrics.csv, cases.csv, case_traces.f32, run.mcap topics, the
+//!   Figs. 11–13.
+
+use marsnet_engine::{Context, Outputs, Plan, Study, StudyError, StudyInfo, TrialKeys};
+use marsnet_stats::Shard;
+
+use crate::design::{self, DesignError, LinkDesign};
+use crate::mc::case::{CaseResult, McSetup};
+use crate::mc::record;
+use crate::mc::results::McResults;
+use crate::scenario::LinkScenario;
+use crate::summary::{DesignSummary, design_summary};
+use crate::{foxglove_log, plots, report, tables};
+
+/// A design failure: a scenario value that only fails when used is an input error, the rest
+/// an analysis failure.
+fn design_error(context: &str, e: DesignError) -> StudyError {
+    match e {
+        DesignError::Scenario(_) => StudyError::input(context, e),
+        e => StudyError::analysis(context, e),
+    }
+}
+
+/// `marsnet link design` (30-link.md product 1).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Design;
+
+impl Study for Design {
+    type Scenario = LinkScenario;
+    type Design = LinkDesign;
+    type Record = ();
+    type Results = DesignSummary;
+
+    fn info(&self) -> StudyInfo {
+        StudyInfo {
+            command: "link",
+            subcommand: "design",
+            trials: None,
+        }
+    }
+
+    fn plan(&self, _: &LinkScenario) -> Option<Plan> {
+        None
+    }
+
+    fn announce(&self, sc: &LinkScenario, name: &str, _: Shard) -> String {
+        format!(
+            "link design: scenario {name}, entry {}, {} assets, phasing map {} x {}, flyby map {} x {}",
+            sc.mission.entry_utc,
+            sc.asset_names().len(),
+            sc.phasing.rows,
+            sc.phasing.columns,
+            sc.marco_map.points,
+            sc.marco_map.points
+        )
+    }
+
+    fn design(&self, sc: &LinkScenario, _: &Context) -> Result<LinkDesign, StudyError> {
+        design::run(sc).map_err(|e| design_error("nominal design", e))
+    }
+
+    fn trial(&self, _: &LinkScenario, _: &LinkDesign, _: u64, _: u64) -> Result<(), StudyError> {
+        Ok(())
+    }
+
+    fn results(
+        &self,
+        sc: &LinkScenario,
+        d: &LinkDesign,
+        _: &[()],
+    ) -> Result<DesignSummary, StudyError> {
+        Ok(design_summary(d, sc.timeline.relay_start_s))
+    }
+
+    fn report(&self, sc: &LinkScenario, r: &DesignSummary) -> String {
+        report::design_report(sc, r)
+    }
+
+    fn write(
+        &self,
+        sc: &LinkScenario,
+        d: &LinkDesign,
+        r: &DesignSummary,
+        _: &[()],
+        out: &mut Outputs<'_>,
+    ) -> Result<(), StudyError> {
+        out.csv("events.csv", &tables::events_csv(d))?;
+        out.csv("links.csv", &tables::links_csv(d))?;
+        out.csv("dte.csv", &tables::dte_csv(d))?;
+        out.csv("sub_mars_point.csv", &tables::sub_mars_csv(d))?;
+        out.csv("phasing_map.csv", &tables::phasing_csv(&d.phasing))?;
+        out.csv("marco_map.csv", &tables::marco_csv(d))?;
+        foxglove_log::write_design(out.mcap(), d, &report::design_lines(sc, r))?;
+        plots::design::design(&out.plots_dir(), d)?;
+        Ok(())
+    }
+}
+
+/// `marsnet link mc` (30-link.md product 2): `--cases N` is `mc.cases`, `--seed S` `mc.seed`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Mc;
+
+impl Study for Mc {
+    type Scenario = LinkScenario;
+    type Design = McSetup;
+    type Record = CaseResult;
+    type Results = McResults;
+
+    fn info(&self) -> StudyInfo {
+        StudyInfo {
+            command: "link",
+            subcommand: "mc",
+            trials: Some(TrialKeys {
+                label: "cases",
+                count_key: "mc.cases",
+                seed_key: "mc.seed",
+            }),
+        }
+    }
+
+    fn plan(&self, sc: &LinkScenario) -> Option<Plan> {
+        Some(Plan {
+            trials: sc.mc.cases as u64,
+            seed: sc.mc.seed,
+        })
+    }
+
+    fn announce(&self, sc: &LinkScenario, name: &str, shard: Shard) -> String {
+        format!(
+            "link mc: scenario {name}, {} cases{}, seed {}, atmosphere {:?}",
+            sc.mc.cases,
+            if shard == Shard::whole() {
+                String::new()
+            } else {
+                format!(" (shard {shard})")
+            },
+            sc.mc.seed,
+            sc.mc.atmosphere
+        )
+    }
+
+    fn design(&self, sc: &LinkScenario, _: &Context) -> Result<McSetup, StudyError> {
+        let (eph, entry) = design::ephemeris(sc).map_err(|e| StudyError::input("ephemeris", e))?;
+        let d = design::run_with(sc, &eph, entry).map_err(|e| design_error("nominal design", e))?;
+        McSetup::new(sc, d, eph, entry).map_err(|e| StudyError::analysis("Monte Carlo set-up", e))
+    }
+
+    fn trial(
+        &self,
+        _: &LinkScenario,
+        setup: &McSetup,
+        _: u64,
+        index: u64,
+    ) -> Result<CaseResult, StudyError> {
+        setup
+            .run_case(index)
+            .map_err(|e| StudyError::analysis("Monte Carlo case", e))
+    }
+
+    fn results(
+        &self,
+        sc: &LinkScenario,
+        setup: &McSetup,
+        records: &[CaseResult],
+    ) -> Result<McResults, StudyError> {
+        Ok(crate::mc::results_of(sc, setup.design(), records))
+    }
+
+    fn report(&self, _: &LinkScenario, r: &McResults) -> String {
+        report::mc_report(r)
+    }
+
+    fn write(
+        &self,
+        sc: &LinkScenario,
+        setup: &McSetup,
+        r: &McResults,
+        records: &[CaseResult],
+        out: &mut Outputs<'_>,
+    ) -> Result<(), StudyError> {
+        let names: Vec<String> = setup
+            .design()
+            .assets
+            .iter()
+            .map(|a| a.asset.name.clone())
+            .collect();
+        out.csv("traces.csv", &tables::traces_csv(r))?;
+        out.csv("metrics.csv", &tables::metrics_csv(r))?;
+        let (no, nf) = (sc.orbiters.len(), sc.flybys.len());
+        out.bytes(
+            "cases.csv",
+            record::to_csv(&names, no, nf, records).as_bytes(),
+        )?;
+        out.bytes("case_traces.f32", &record::traces_bytes(records))?;
+        foxglove_log::write_mc(out.mcap(), r, records, &[report::mc_headline(r)])?;
+        plots::mc::mc(&out.plots_dir(), r)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,216 @@
+//! `target mc` (Section VI, Tables 3–4, Fig. 8) as a [`Study`] with trials.
+//!
+//! The design step designs the network (with the design tolerances), builds the
+//! [`McSetup`], flies the nominal network and — for an unsharded run with
+//! `mc.decompose_trials` > 0 — runs the variance decomposition; a trial is
+//! [`trial_record`]; the results are the statistics, the network and the decomposition.
+
+use marsnet_dynamics::sphere::LatLon;
+use marsnet_engine::{Context, Outputs, Plan, Study, StudyError, StudyInfo, TrialKeys};
+use marsnet_stats::Shard;
+
+use crate::delivery::Delivery;
+use crate::design::{self, DesignResult};
+use crate::error::TargetError;
+use crate::mc::decompose::{self, Decomposition};
+use crate::mc::draws::Draws;
+use crate::mc::record::TrialRecord;
+use crate::mc::results::{NominalSite, TargetMcResults, results};
+use crate::mc::trial::{McSetup, TrialFailure, trial_record};
+use crate::scenario::TargetScenario;
+use crate::{foxglove_log, plots, tables};
+
+/// `marsnet target mc`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Mc;
+
+/// What every trial of `target mc` shares.
+#[derive(Debug)]
+pub struct McDesign {
+    /// The designed network flown by every trial.
+    pub network: DesignResult,
+    /// The trial set-up (models, probes, dispersion models).
+    pub setup: McSetup,
+    /// Probe names in record order.
+    pub probes: Vec<String>,
+    /// The nominal network (the undispersed trial), sites as recorded (deg).
+    pub nominal: Vec<NominalSite>,
+    /// The nominal sites the trials' metrics compare against (from the recorded degrees).
+    pub nominal_sites: Vec<LatLon>,
+    /// The variance decomposition, when `mc.decompose_trials` > 0 (unsharded runs only).
+    pub decomposition: Option<Decomposition>,
+}
+
+impl McDesign {
+    /// Design the network, set up the trials and fly the nominal network (no decomposition).
+    ///
+    /// # Errors
+    /// The models cannot be built (an input error, [`StudyError::Input`]), or the design, the
+    /// set-up or the nominal flight fails.
+    pub fn new(sc: &TargetScenario) -> Result<Self, StudyError> {
+        let models = sc
+            .models()
+            .map_err(|e| StudyError::input("building the models", e))?;
+        let analysis = |what: &'static str| move |e: TargetError| StudyError::analysis(what, e);
+        let network = {
+            let d =
+                Delivery::new(&models).with_tolerances(sc.design.tolerances(&models.tolerances));
+            design::run(&d, &sc.design).map_err(analysis("designing the network"))?
+        };
+        let setup =
+            McSetup::new(models, &network, &sc.mc).map_err(analysis("setting up the trials"))?;
+        let probes: Vec<String> = setup.probes.iter().map(|p| p.name.clone()).collect();
+        let nominal_sites = setup
+            .fly(&Draws::nominal(probes.len()))
+            .map_err(|f| match f {
+                TrialFailure::Missed { probe } => TargetError::Missed {
+                    what: format!("nominal network probe {probe}"),
+                    periapsis_altitude_km: f64::NAN,
+                },
+                TrialFailure::Failed(e) => e,
+            })
+            .map_err(analysis("flying the nominal network"))?;
+        let nominal: Vec<NominalSite> = probes
+            .iter()
+            .zip(&nominal_sites)
+            .map(|(p, s)| NominalSite {
+                probe: p.clone(),
+                lat_deg: s.lat_deg(),
+                lon_deg: s.lon_deg(),
+            })
+            .collect();
+        // The metrics compare against the nominal sites as recorded (deg).
+        let nominal_sites = nominal
+            .iter()
+            .map(|s| LatLon::from_deg(s.lat_deg, s.lon_deg))
+            .collect();
+        Ok(Self {
+            network,
+            setup,
+            probes,
+            nominal,
+            nominal_sites,
+            decomposition: None,
+        })
+    }
+}
+
+impl Study for Mc {
+    type Scenario = TargetScenario;
+    type Design = McDesign;
+    type Record = TrialRecord;
+    type Results = TargetMcResults;
+
+    fn info(&self) -> StudyInfo {
+        StudyInfo {
+            command: "target",
+            subcommand: "mc",
+            trials: Some(TrialKeys {
+                label: "trials",
+                count_key: "mc.trials",
+                seed_key: "mc.seed",
+            }),
+        }
+    }
+
+    fn plan(&self, sc: &TargetScenario) -> Option<Plan> {
+        Some(Plan {
+            trials: sc.mc.trials as u64,
+            seed: sc.mc.seed,
+        })
+    }
+
+    fn announce(&self, sc: &TargetScenario, scenario_name: &str, shard: Shard) -> String {
+        format!(
+            "target mc: scenario {scenario_name}, {} trials{} x {} probes, seed {}, atmosphere dispersion {}",
+            sc.mc.trials,
+            if shard == Shard::whole() {
+                String::new()
+            } else {
+                format!(" (shard {shard})")
+            },
+            2 * sc.design.pairs.len(),
+            sc.mc.seed,
+            format!("{:?}", sc.mc.atmosphere).to_lowercase()
+        )
+    }
+
+    fn design(&self, sc: &TargetScenario, ctx: &Context) -> Result<McDesign, StudyError> {
+        let n = sc.mc.decompose_trials;
+        if n > 0 && ctx.is_sharded() {
+            return Err(StudyError::input(
+                "checking the scenario",
+                TargetError::DecompositionSharded {
+                    decompose_trials: n,
+                },
+            ));
+        }
+        let mut d = McDesign::new(sc)?;
+        if n > 0 {
+            d.decomposition = Some(decompose::run(
+                &d.setup,
+                &d.nominal_sites,
+                sc.mc.seed,
+                n,
+                &ctx.progress("trials"),
+            ));
+        }
+        Ok(d)
+    }
+
+    fn trial(
+        &self,
+        _: &TargetScenario,
+        d: &McDesign,
+        seed: u64,
+        index: u64,
+    ) -> Result<TrialRecord, StudyError> {
+        Ok(trial_record(
+            &d.setup,
+            &d.nominal_sites,
+            &d.setup.draws(seed, index),
+            index,
+        ))
+    }
+
+    fn results(
+        &self,
+        _: &TargetScenario,
+        d: &McDesign,
+        records: &[TrialRecord],
+    ) -> Result<TargetMcResults, StudyError> {
+        Ok(TargetMcResults {
+            stats: results(&d.nominal, records),
+            network: d.network.clone(),
+            decomposition: d.decomposition.clone(),
+        })
+    }
+
+    fn report(&self, sc: &TargetScenario, results: &TargetMcResults) -> String {
+        tables::mc::text(results, sc.mc.seed)
+    }
+
+    fn write(
+        &self,
+        sc: &TargetScenario,
+        d: &McDesign,
+        results: &TargetMcResults,
+        records: &[TrialRecord],
+        out: &mut Outputs<'_>,
+    ) -> Result<(), StudyError> {
+        out.bytes(
+            "trials.csv",
+            tables::mc::trials_csv(&d.probes, records).as_bytes(),
+        )?;
+        out.csv("nominal_network.csv", &tables::mc::nominal_csv(&d.nominal))?;
+        let models = &d.setup.models;
+        let dd = Delivery::new(models).with_tolerances(sc.design.tolerances(&models.tolerances));
+        foxglove_log::write_mc(out.mcap(), &dd, &d.network, &d.probes, &d.nominal, records)
+            .map_err(StudyError::output)?;
+        plots::mc(&out.plots_dir(), &d.probes, &d.nominal, records)?;
+        if let Some(dec) = &results.decomposition {
+            out.csv("decomposition.csv", &tables::mc::decomposition_csv(dec))?;
+        }
+        Ok(())
+    }
+}

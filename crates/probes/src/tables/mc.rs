@@ -1,0 +1,139 @@
+//! `target mc`: Table 4 and the variance decomposition on stdout; `trials.csv`,
+//! `nominal_network.csv` and `decomposition.csv`.
+
+use marsnet_output::{CsvTable, TextTable};
+use marsnet_stats::Summary;
+
+use crate::mc::decompose::Decomposition;
+use crate::mc::record::{TrialRecord, to_csv};
+use crate::mc::results::{NominalSite, TargetMcResults};
+
+/// Table 4 (and the decomposition, when run), as printed on stdout.
+pub fn text(results: &TargetMcResults, seed: u64) -> String {
+    let r = &results.stats;
+    let c = &r.counts;
+    let mut t = TextTable::new(
+        format!(
+            "Network delivery Monte Carlo: {} trials (ok {}, missed {}, failed {}), seed {seed}  [Albert & Schaub Table 4]",
+            r.trials, c.ok, c.missed, c.failed
+        ),
+        ["parameter", "mean", "min", "max", "3 sigma", "p50", "p99"],
+    );
+    for (s, label) in [
+        (&r.center_error_km, "center error, km"),
+        (&r.shape_error_km, "shape error, km"),
+        (&r.min_separation_km, "min separation, km"),
+        (&r.max_separation_km, "max separation, km"),
+        (&r.avg_separation_km, "avg separation, km"),
+    ] {
+        // A statistic that is absent or not finite (written null) prints as "-".
+        let f = |k: fn(&Summary) -> f64| {
+            s.as_ref()
+                .map(k)
+                .filter(|v| v.is_finite())
+                .map(|v| format!("{v:.3}"))
+                .unwrap_or_else(|| "-".into())
+        };
+        t.push([
+            label.to_string(),
+            f(|s| s.mean),
+            f(|s| s.min),
+            f(|s| s.max),
+            f(|s| s.three_sigma),
+            f(|s| s.p50),
+            f(|s| s.p99),
+        ]);
+    }
+    let mut s = t.to_string();
+    if let Some(w) = &r.worst_shape_trial {
+        s.push_str(&format!(
+            "worst shape: trial {} with shape error {:.3} km, center error {:.3} km\n",
+            w.trial, w.shape_error_km, w.center_error_km
+        ));
+    }
+    if let Some(d) = &results.decomposition {
+        s.push_str(&decomposition_text(d));
+    }
+    s
+}
+
+fn decomposition_text(d: &Decomposition) -> String {
+    let mut t = TextTable::new(
+        format!(
+            "Which dispersion drives the network error: {} samples per run (Sobol on {}); all sources: sigma(center) {:.3} km, sigma(shape) {:.3} km",
+            d.samples, d.sobol_samples, d.all_center_sigma_km, d.all_shape_sigma_km
+        ),
+        [
+            "source",
+            "center: sigma alone, km",
+            "share",
+            "S1",
+            "ST",
+            "shape: sigma alone, km",
+            "share",
+            "S1",
+            "ST",
+        ],
+    );
+    for s in &d.sources {
+        t.push([
+            s.name.to_string(),
+            format!("{:.3}", s.oat_center_sigma_km),
+            format!("{:.2}", s.oat_center_share),
+            format!("{:.2}", s.sobol_center_s1),
+            format!("{:.2}", s.sobol_center_st),
+            format!("{:.3}", s.oat_shape_sigma_km),
+            format!("{:.2}", s.oat_shape_share),
+            format!("{:.2}", s.sobol_shape_s1),
+            format!("{:.2}", s.sobol_shape_st),
+        ]);
+    }
+    t.to_string()
+}
+
+/// `trials.csv`: one row per trial, probes in network order.
+pub fn trials_csv(probes: &[String], records: &[TrialRecord]) -> String {
+    to_csv(probes, records)
+}
+
+/// `nominal_network.csv`.
+pub fn nominal_csv(nominal: &[NominalSite]) -> CsvTable {
+    let mut t = CsvTable::new(["probe", "lat_deg", "lon_deg"]);
+    for s in nominal {
+        t.push(vec![
+            s.probe.as_str().into(),
+            s.lat_deg.into(),
+            s.lon_deg.into(),
+        ]);
+    }
+    t
+}
+
+/// `decomposition.csv`.
+pub fn decomposition_csv(d: &Decomposition) -> CsvTable {
+    let mut t = CsvTable::new([
+        "source",
+        "oat_center_sigma_km",
+        "oat_center_share",
+        "sobol_center_s1",
+        "sobol_center_st",
+        "oat_shape_sigma_km",
+        "oat_shape_share",
+        "sobol_shape_s1",
+        "sobol_shape_st",
+    ]);
+    for s in &d.sources {
+        t.push(vec![
+            s.name.into(),
+            s.oat_center_sigma_km.into(),
+            s.oat_center_share.into(),
+            s.sobol_center_s1.into(),
+            s.sobol_center_st.into(),
+            s.oat_shape_sigma_km.into(),
+            s.oat_shape_share.into(),
+            s.sobol_shape_s1.into(),
+            s.sobol_shape_st.into(),
+        ]);
+    }
+    t
+}

@@ -1,0 +1,334 @@
+//! The linear TCM chain in target space (20-tcm.md "Statistical model"), one sample at a time;
+//! shared by the Monte Carlo ([`crate::mc`], sampled) and LinCov ([`crate::lincov`], its
+//! covariances), so neither imports the other.
+//!
+//! State: δX, the deviation from the nominal at the B-plane evaluation epoch t_eval (6-D,
+//! heliocentric ICRF); its target miss δy = M δX = (δB·R, δB·T, δTCA) and entry flight-path
+//! angle deviation δγ = g δX. A velocity change Δv at TCM-k adds Φ_k Δv, Φ_k = Φ(t_eval, t_k)[:, v]
+//! (so K_k = M Φ_k).
+//!
+//! 1. Injection: δB ~ N(0, P_B) (Table 4 ellipse) mapped into TCM-1's critical plane,
+//!    δv = K⁺ δB + σ_nc n̂ z (K⁺ = K₂ᵀ(K₂K₂ᵀ)⁻¹, n̂ the null direction of K₂); δX = Φ₁ δv.
+//!    The planetary-protection bias enters as the velocity offset at TCM-1 that the nonlinear
+//!    removal maneuver of `tcm design` cancels: δX_bias = −Φ₁ ΔV_removal. (The linear image of
+//!    the Table 5 offset itself, K₁⁻¹Δy, is 3.4× too large for Open because TCA is nonlinear
+//!    in B over 430 000 km; the removal ΔV of the nonlinear design is the truth to carry.)
+//! 2. At TCM-k: knowledge error n_k ~ N(0, P_od,k) (σB·R, σB·T, ρ; σt independent); estimate
+//!    ŷ = M_k δX + n_k (M_k = M for B-plane targets, M_E of [`TcmDesign::m_entry`] for entry
+//!    targets, whose aimpoint |B| follows v∞ to hold γ_E); commanded ΔV_k = G_k (ŷ − o_k) with G_k = −K_k⁻¹ (three targets) or
+//!    −K₂ᵀ(K₂K₂ᵀ)⁻¹ on the B rows (two targets); o_k the target offset (TCM-2's optional radial
+//!    bias along the aimpoint's B̂, else 0).
+//! 3. TCM-1/TCM-2 joint optimization (when on): TCM-1 aims at the intermediate target b that
+//!    minimises |ΔV₁| + |ΔV₂| for the estimated miss ([`crate::joint`]).
+//! 4. |ΔV_k| below the minimum burn: not executed (zero, no execution error). Otherwise the
+//!    executed ΔV is ΔV_k + e, e from the Gates model ([`crate::gates`]); δX += Φ_k (ΔV_k + e).
+//! 5. After each TCM: the delivery δy, δγ.
+//!
+//! Alternatives (20-tcm.md): a 6 × 6 injection covariance P0 at the start state
+//! (δX = Φ(t_eval, t0) S0 z) instead of the ellipse, and per TCM a 6 × 6 OD state covariance
+//! P_k (n = M_k Φ(t_eval, t_k) S_k z) instead of the target-space σ's ([`crate::covariance`]).
+//!
+//! Random draws per sample, in this order from the sample's own stream
+//! `TrialStream::new(seed, sample)`: 3 normals for the injection (6 with a covariance), then
+//! per TCM 3 for the OD error (6 with a state covariance) and 3 for the execution error (always drawn, so a sample's stream never depends on
+//! whether a burn was skipped).
+
+use marsnet_stats::TrialStream;
+use nalgebra::{Matrix2, Matrix3, Matrix3x2, Matrix6x3, RowVector6, Vector2, Vector3, Vector6};
+
+use crate::covariance::{psd_sqrt3, psd_sqrt6};
+use crate::design::TcmDesign;
+use crate::gates::GatesModel;
+use crate::joint::{JointError, JointOptimizer};
+use crate::nominal::{critical_plane, guidance_gain};
+use crate::scenario::{Targets, TcmScenario};
+
+/// Why the chain cannot be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum ChainError {
+    /// A TCM's partials cannot be inverted.
+    #[error("{tcm}: the target-space partials K are singular for {targets} targets")]
+    Singular {
+        /// TCM name.
+        tcm: String,
+        /// "three" or "two".
+        targets: &'static str,
+    },
+    /// A covariance is not positive semi-definite.
+    #[error("{what}: covariance is not positive semi-definite")]
+    Covariance {
+        /// Which.
+        what: String,
+    },
+    /// The joint optimizer rejected K₁, K₂.
+    #[error("TCM-1/TCM-2 joint optimization")]
+    Joint(#[from] JointError),
+    /// No TCM.
+    #[error("the schedule has no TCM")]
+    Empty,
+}
+
+/// One TCM of the chain, precomputed.
+#[derive(Debug, Clone)]
+pub struct ChainTcm {
+    /// Name.
+    pub name: String,
+    /// Φ(t_eval, t_k)[:, v].
+    pub phi_v: Matrix6x3<f64>,
+    /// Target rows of this TCM: M (B-plane targets) or M_E (entry targets).
+    pub m: nalgebra::Matrix3x6<f64>,
+    /// K_k = M_k Φ_k.
+    pub k: Matrix3<f64>,
+    /// Guidance gain G_k (ΔV = G_k (ŷ − o_k)).
+    pub gain: Matrix3<f64>,
+    /// Lower-triangular factor of the OD knowledge covariance (m, m, s) — target-space σ's.
+    pub od_factor: Matrix3<f64>,
+    /// OD knowledge from a 6 × 6 state covariance: n = od_state_map z, z ~ N(0, I₆)
+    /// (od_state_map = M_k Φ(t_eval, t_k) S_k); replaces `od_factor` when present.
+    pub od_state_map: Option<nalgebra::Matrix3x6<f64>>,
+    /// OD knowledge covariance.
+    pub od_cov: Matrix3<f64>,
+    /// Target offset o_k (m, m, s).
+    pub offset: Vector3<f64>,
+}
+
+/// The whole chain, computed once from the design (the nominal and its STMs).
+#[derive(Debug, Clone)]
+pub struct Chain {
+    /// M = ∂y/∂x at t_eval.
+    pub m: nalgebra::Matrix3x6<f64>,
+    /// g = ∂γ_E/∂x at t_eval.
+    pub g: RowVector6<f64>,
+    /// TCMs in order.
+    pub tcms: Vec<ChainTcm>,
+    /// Bias deviation δX_bias.
+    pub bias_dx: Vector6<f64>,
+    /// Injection: K⁺ (3 × 2).
+    pub k_plus: Matrix3x2<f64>,
+    /// Injection: factor of P_B (B·R, B·T).
+    pub p_b_factor: Matrix2<f64>,
+    /// Injection: non-critical direction n̂ × σ_nc.
+    pub noncritical: Vector3<f64>,
+    /// Injection from a 6 × 6 covariance instead: δX = Φ(t_eval, t0) S0 z, z ~ N(0, I₆).
+    pub injection_map6: Option<nalgebra::Matrix6<f64>>,
+    /// Joint optimizer of TCM-1/TCM-2, when on.
+    pub joint: Option<JointOptimizer>,
+    /// Gates model.
+    pub gates: GatesModel,
+    /// Minimum burn, m/s.
+    pub min_burn_m_s: f64,
+}
+
+/// One TCM's outcome in one sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TcmOutcome {
+    /// Commanded ΔV (zero when below the minimum burn), m/s.
+    pub dv_m_s: Vector3<f64>,
+    /// Executed ΔV, m/s.
+    pub executed_m_s: Vector3<f64>,
+    /// Delivery after the TCM: δB·R, δB·T (m), δTCA (s).
+    pub delivery: Vector3<f64>,
+    /// Entry flight-path angle deviation after the TCM, rad.
+    pub dfpa_rad: f64,
+}
+
+/// A square root of a 3 × 3 covariance that must be positive semi-definite (eigenvalues
+/// ≥ −1e-12 × trace), tolerating zero variances.
+fn psd_factor(c: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let min = c.symmetric_eigen().eigenvalues.min();
+    (min >= -1e-12 * c.trace().abs().max(1e-300)).then(|| psd_sqrt3(c))
+}
+
+/// OD covariance in target space from σB·R, σB·T (m), ρ, σt (s).
+pub fn od_covariance(sr: f64, st: f64, rho: f64, sltof: f64) -> Matrix3<f64> {
+    Matrix3::new(
+        sr * sr,
+        rho * sr * st,
+        0.0,
+        rho * sr * st,
+        st * st,
+        0.0,
+        0.0,
+        0.0,
+        sltof * sltof,
+    )
+}
+
+impl Chain {
+    /// Set up from the scenario and its design.
+    pub fn new(sc: &TcmScenario, d: &TcmDesign) -> Result<Self, ChainError> {
+        let first = d.tcms.first().ok_or(ChainError::Empty)?;
+        let aim_b = Vector2::new(d.nominal.target.x, d.nominal.target.y);
+        let b_hat = aim_b / aim_b.norm();
+        let mut tcms = Vec::with_capacity(d.tcms.len());
+        for (k, (p, c)) in d.tcms.iter().zip(&sc.tcms).enumerate() {
+            let phi_v: Matrix6x3<f64> = p.phi_to_eval.fixed_view::<6, 3>(0, 3).into_owned();
+            let m = if c.targets == Targets::Entry {
+                d.m_entry
+            } else {
+                d.m
+            };
+            let k_mat = m * phi_v;
+            let g = guidance_gain(&k_mat, c.targets).ok_or_else(|| ChainError::Singular {
+                tcm: p.name.clone(),
+                targets: match c.targets {
+                    Targets::Three => "three",
+                    Targets::Two => "two",
+                    Targets::Entry => "entry",
+                },
+            })?;
+            let od_state_map = match &c.od.covariance {
+                None => None,
+                Some(cov) => {
+                    let pk = cov
+                        .icrf_si(&p.state)
+                        .ok_or_else(|| ChainError::Covariance {
+                            what: format!("{} OD state covariance", p.name),
+                        })?;
+                    Some(m * p.phi_to_eval * psd_sqrt6(&pk))
+                }
+            };
+            let od_cov = match &od_state_map {
+                Some(map) => map * map.transpose(),
+                None => od_covariance(
+                    c.od.sigma_b_r_km * 1e3,
+                    c.od.sigma_b_t_km * 1e3,
+                    c.od.rho,
+                    c.od.sigma_ltof_s,
+                ),
+            };
+            let od_factor = psd_factor(&od_cov).ok_or_else(|| ChainError::Covariance {
+                what: format!("{} OD knowledge", p.name),
+            })?;
+            let r = if k == 1 {
+                sc.mc.tcm2_radial_bias_km * 1e3
+            } else {
+                0.0
+            };
+            tcms.push(ChainTcm {
+                name: p.name.clone(),
+                phi_v,
+                m,
+                k: k_mat,
+                gain: g,
+                od_factor,
+                od_state_map,
+                od_cov,
+                offset: Vector3::new(r * b_hat.x, r * b_hat.y, 0.0),
+            });
+        }
+        let (k_plus, n) = critical_plane(&first.k).ok_or_else(|| ChainError::Singular {
+            tcm: first.name.clone(),
+            targets: "two",
+        })?;
+        let p_b_factor = d
+            .fom
+            .p_b
+            .cholesky()
+            .ok_or_else(|| ChainError::Covariance {
+                what: "injection B-plane ellipse".into(),
+            })?
+            .l();
+        let joint = if sc.mc.joint_tcm12 && tcms.len() >= 2 {
+            Some(JointOptimizer::new(&tcms[0].k, &tcms[1].k)?)
+        } else {
+            None
+        };
+        let bias_dx = -(tcms[0].phi_v * d.bias.removal_dv3_m_s);
+        Ok(Self {
+            m: d.m,
+            g: d.g_fpa,
+            tcms,
+            bias_dx,
+            k_plus,
+            p_b_factor,
+            noncritical: n * sc.injection.noncritical_sigma_m_s,
+            injection_map6: d
+                .injection_cov_icrf
+                .as_ref()
+                .map(|p0| d.phi_eval_start * psd_sqrt6(p0)),
+            joint,
+            gates: sc.gates.clone(),
+            min_burn_m_s: sc.mc.min_burn_m_s,
+        })
+    }
+
+    /// Injection deviation (with the bias) for standard normals `z` (the first 3 for the
+    /// ellipse model, all 6 for a covariance).
+    pub fn injection(&self, z: [f64; 6]) -> Vector6<f64> {
+        if let Some(map) = &self.injection_map6 {
+            return self.bias_dx + map * Vector6::from(z);
+        }
+        let db = self.p_b_factor * Vector2::new(z[0], z[1]);
+        let dv = self.k_plus * db + self.noncritical * z[2];
+        self.bias_dx + self.tcms[0].phi_v * dv
+    }
+
+    /// Injection covariance of δX at t_eval (bias excluded).
+    pub fn injection_covariance(&self) -> nalgebra::Matrix6<f64> {
+        match &self.injection_map6 {
+            Some(map) => map * map.transpose(),
+            None => {
+                let p_b = self.p_b_factor * self.p_b_factor.transpose();
+                let p_v = self.k_plus * p_b * self.k_plus.transpose()
+                    + self.noncritical * self.noncritical.transpose();
+                self.tcms[0].phi_v * p_v * self.tcms[0].phi_v.transpose()
+            }
+        }
+    }
+
+    /// Run one sample; `stream = None` runs the deterministic chain (no injection, OD or
+    /// execution errors — the bias only).
+    pub fn run(
+        &self,
+        mut stream: Option<&mut TrialStream>,
+        out: &mut Vec<TcmOutcome>,
+    ) -> Result<(), JointError> {
+        out.clear();
+        let normals = |s: &mut Option<&mut TrialStream>, n: usize| -> [f64; 6] {
+            let mut z = [0.0; 6];
+            if let Some(s) = s {
+                for v in z.iter_mut().take(n) {
+                    *v = s.standard_normal();
+                }
+            }
+            z
+        };
+        let n_inj = if self.injection_map6.is_some() { 6 } else { 3 };
+        let mut dx = self.injection(normals(&mut stream, n_inj));
+        for (k, t) in self.tcms.iter().enumerate() {
+            let knowledge = match &t.od_state_map {
+                Some(map) => map * Vector6::from(normals(&mut stream, 6)),
+                None => {
+                    let z = normals(&mut stream, 3);
+                    t.od_factor * Vector3::new(z[0], z[1], z[2])
+                }
+            };
+            let estimate = t.m * dx + knowledge;
+            let mut dv = match (&self.joint, k) {
+                (Some(j), 0) => j.solve(&estimate, &self.tcms[1].offset)?.dv1,
+                _ => t.gain * (estimate - t.offset),
+            };
+            let z3 = normals(&mut stream, 3);
+            let ze = [z3[0], z3[1], z3[2]];
+            if dv.norm() < self.min_burn_m_s {
+                dv = Vector3::zeros();
+            }
+            let executed = if dv == Vector3::zeros() {
+                dv
+            } else if stream.is_some() {
+                dv + self.gates.error(&dv, ze)
+            } else {
+                dv
+            };
+            dx += t.phi_v * executed;
+            out.push(TcmOutcome {
+                dv_m_s: dv,
+                executed_m_s: executed,
+                delivery: self.m * dx,
+                dfpa_rad: (self.g * dx)[(0, 0)],
+            });
+        }
+        Ok(())
+    }
+}

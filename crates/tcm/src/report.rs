@@ -1,0 +1,281 @@
+//! The human reports of `tcm design` and `tcm mc` (stdout, and the `/log` lines of run.mcap),
+//! formatted from the typed results only: every number and verdict printed is a field of
+//! [`DesignSummary`] or [`McResults`].
+
+use marsnet_output::TextTable;
+
+use crate::mc::results::{Delivery, McResults};
+use crate::summary::DesignSummary;
+
+/// The report of `tcm design`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DesignReport {
+    /// Everything printed on stdout: the summary lines and the K table.
+    pub text: String,
+    /// The summary lines (also logged on `/log` of run.mcap).
+    pub summary_lines: Vec<String>,
+}
+
+/// The Table 4 / Table 5 summary lines and the table of K matrices.
+pub fn design(r: &DesignSummary) -> DesignReport {
+    let a = &r.aimpoint;
+    let b = &r.bias;
+    let lines = vec![
+        format!(
+            "launch {}  C3 {:.3} km2/s2 (Lambert first guess {:.3})  DLA {:.3} deg  RLA {:.3} deg",
+            r.launch_utc, r.c3_km2_s2, r.lambert_c3_km2_s2, r.dla_deg, r.rla_deg
+        ),
+        format!(
+            "arrival: v_inf {:.4} km/s, entry {} (L+{:.2} d), TCA {}, entry FPA {:.4} deg at r = {:.1} km, entry latitude {:.3} deg",
+            r.vinf_arrival_km_s,
+            a.entry_epoch_utc,
+            a.entry_days_after_launch,
+            a.tca_utc,
+            r.entry_fpa_deg,
+            a.entry_radius_km,
+            a.entry_latitude_deg
+        ),
+        format!(
+            "aimpoint: B.R {:.3} km, B.T {:.3} km, |B| {:.3} km, angle {:.3} deg  ({} Newton iterations)",
+            a.b_r_km, a.b_t_km, a.b_mag_km, a.bplane_angle_deg, r.iterations
+        ),
+        format!(
+            "biased injection aimpoint [Table 5]: B.R {:.0} km, B.T {:.0} km, TCA {}; impact probability {:.4e} (Table 5: {:.4e}), impact radius {:.1} km",
+            b.b_r_km,
+            b.b_t_km,
+            b.tca_utc,
+            b.impact_probability,
+            b.reference_impact_probability,
+            b.impact_radius_km
+        ),
+        format!(
+            "bias removal at {}: {:.3} m/s (three targets), {:.3} m/s (time free); linear estimates {:.3} / {:.3} m/s",
+            b.removal_tcm,
+            b.removal_dv_m_s,
+            b.removal_dv_two_targets_m_s,
+            b.linear_removal_dv_m_s,
+            b.linear_removal_dv_two_targets_m_s
+        ),
+        match &r.bias_selection {
+            Some(s) => format!(
+                "aimpoint selection on the {:.1e} impact-probability contour ({} points, time free): least dV at B.R {:.0} km, B.T {:.0} km: {:.3} m/s linear, {:.3} m/s nonlinear (Table 5 point: {:.3} / {:.3} m/s)",
+                s.probability,
+                s.contour.len(),
+                s.selected.b_r_km,
+                s.selected.b_t_km,
+                s.selected.linear_removal_dv_m_s,
+                s.removal_dv_m_s,
+                b.linear_removal_dv_two_targets_m_s,
+                b.removal_dv_two_targets_m_s
+            ),
+            None => "aimpoint selection: off (bias.selection_points = 0)".to_string(),
+        },
+        match r
+            .bias_selection
+            .as_ref()
+            .and_then(|s| s.statistical.as_ref())
+        {
+            Some(st) => format!(
+                "statistical selection ({} contour points, {} samples each): least total dV99 {:.3} m/s at B.R {:.0} km, B.T {:.0} km (range {:.3}-{:.3} m/s)",
+                st.candidates.len(),
+                st.samples,
+                st.total_dv99_min_m_s,
+                st.best.b_r_km,
+                st.best.b_t_km,
+                st.total_dv99_min_m_s,
+                st.total_dv99_max_m_s
+            ),
+            None => "statistical aimpoint selection: off (bias.selection_statistical_points = 0)"
+                .to_string(),
+        },
+        format!(
+            "injection FOM {:.3} m/s; implied sigma LTOF {:.3} d (Table 4: {:.3} d); 180 deg transfer angle at {}",
+            r.fom_m_s,
+            r.sigma_ltof_days,
+            r.reference_sigma_ltof_days,
+            r.transfer_180_days_after_launch
+                .map_or("(not crossed)".to_string(), |t| format!("L+{t:.1} d"))
+        ),
+    ];
+    let mut t = TextTable::new(
+        "TCM target-space partials K = d(B.R, B.T, TCA)/dv  [km/(m/s), km/(m/s), s/(m/s)]",
+        ["TCM", "time", "epoch (UTC)", "row", "dv_x", "dv_y", "dv_z"],
+    );
+    for tcm in &r.tcms {
+        for (i, row) in ["B.R", "B.T", "TCA"].iter().enumerate() {
+            let first = |s: &str| if i == 0 { s.to_string() } else { String::new() };
+            let k = &tcm.k_matrix[i];
+            t.push([
+                first(&tcm.name),
+                first(&tcm.time),
+                first(&tcm.epoch_utc),
+                (*row).to_string(),
+                format!("{:.4e}", k[0]),
+                format!("{:.4e}", k[1]),
+                format!("{:.4e}", k[2]),
+            ]);
+        }
+    }
+    let mut text = lines.join("\n");
+    text.push_str("\n\n");
+    text.push_str(&t.to_string());
+    DesignReport {
+        text,
+        summary_lines: lines,
+    }
+}
+
+/// σγ_E of a delivery, or `n/a` where the results say the linearised angle means nothing.
+fn fmt_fpa(d: &Delivery, valid: bool) -> String {
+    if valid {
+        format!("{:.3}", d.sigma_fpa_deg)
+    } else {
+        "n/a".into()
+    }
+}
+
+/// The Table 6 / Table 10 / Table 11 report of a `tcm mc` run with seed `seed`.
+pub fn mc(r: &McResults, seed: u64) -> String {
+    let ctx = &r.context;
+    let mut t6 = TextTable::new(
+        format!(
+            "dV statistics, {} samples, seed {seed}  [Raofi Table 6; deterministic = bias removal without errors]",
+            r.samples
+        ),
+        [
+            "event",
+            "location",
+            "deterministic, m/s",
+            "mean, m/s",
+            "1-sigma, m/s",
+            "99 %, m/s",
+            "executed",
+        ],
+    );
+    for t in &r.tcms {
+        t6.push([
+            t.name.clone(),
+            t.location.clone(),
+            format!("{:.3}", t.dv_m_s.deterministic),
+            format!("{:.3}", t.dv_m_s.mean),
+            format!("{:.3}", t.dv_m_s.sigma),
+            format!("{:.3}", t.dv_m_s.p99),
+            format!("{:.1} %", 100.0 * t.executed_fraction),
+        ]);
+    }
+    let tot = &r.total_dv_m_s;
+    t6.push([
+        "Total".to_string(),
+        String::new(),
+        format!("{:.3}", tot.deterministic),
+        format!("{:.3}", tot.mean),
+        format!("{:.3}", tot.sigma),
+        format!("{:.3}", tot.p99),
+        String::new(),
+    ]);
+    let pct: Vec<String> = tot
+        .percentiles
+        .iter()
+        .map(|[p, v]| format!("P{p:.0} {v:.2}"))
+        .collect();
+    let mut t10 = TextTable::new(
+        "Delivery accuracy after each TCM, 1-sigma  [Raofi Table 10]  (Monte Carlo | LinCov)",
+        [
+            "TCM",
+            "location",
+            "sB.R, km",
+            "sB.T, km",
+            "rho",
+            "sLTOF, s",
+            "SMAA, km",
+            "SMIA, km",
+            "theta, deg",
+            "sFPA, deg",
+            "| LinCov sB.R",
+            "sB.T",
+            "sLTOF",
+            "sFPA",
+        ],
+    );
+    let g = |v: f64| {
+        if v >= 100.0 {
+            format!("{v:.1}")
+        } else {
+            format!("{v:.3}")
+        }
+    };
+    for t in &r.tcms {
+        let (m, l) = (&t.delivery, &t.lincov);
+        t10.push([
+            t.name.clone(),
+            t.location.clone(),
+            g(m.sigma_b_r_km),
+            g(m.sigma_b_t_km),
+            format!("{:.3}", m.rho),
+            g(m.sigma_ltof_s),
+            g(m.smaa_km),
+            g(m.smia_km),
+            format!("{:.1}", m.theta_deg),
+            fmt_fpa(m, t.sigma_fpa_valid),
+            format!("| {}", g(l.sigma_b_r_km)),
+            g(l.sigma_b_t_km),
+            g(l.sigma_ltof_s),
+            fmt_fpa(l, t.lincov_sigma_fpa_valid),
+        ]);
+    }
+    let mut t11 = TextTable::new(
+        format!(
+            "Non-nominal impact  [Raofi Table 11]: P(i) impact probability after event i (impact circle {:.1} km; after the last TCM: entry FPA outside {:.2} +/- {:.2} deg), Q(i+1) next maneuver not executed",
+            ctx.impact_radius_km, ctx.corridor_center_deg, ctx.corridor_half_width_deg
+        ),
+        [
+            "event",
+            "location",
+            "P(i)",
+            "Q(i+1)",
+            "P(i) x Q(i+1)",
+            "sample fraction",
+        ],
+    );
+    for (name, e) in [("Launch", &r.launch), ("Injection", &r.injection)] {
+        t11.push([
+            name.to_string(),
+            String::new(),
+            format!("{:.3e}", e.impact_probability),
+            format!("{:.3e}", e.q_next),
+            format!("{:.3e}", e.nnip),
+            String::new(),
+        ]);
+    }
+    for t in &r.tcms {
+        t11.push([
+            t.name.clone(),
+            t.location.clone(),
+            format!("{:.3e}", t.impact_probability),
+            format!("{:.3e}", t.q_next),
+            format!("{:.3e}", t.nnip),
+            format!("{:.4}", t.impact_fraction),
+        ]);
+    }
+    t11.push([
+        "Total".to_string(),
+        String::new(),
+        String::new(),
+        String::new(),
+        format!("{:.3e}", r.nnip_total),
+        format!(
+            "requirement {:.0e}: {}",
+            r.nnip_requirement,
+            if r.nnip_met { "met" } else { "NOT met" }
+        ),
+    ]);
+    let joint = if ctx.joint_tcm12 {
+        "\nTCM-1 aims at the intermediate target minimizing |dV1| + |dV2| (joint optimization); LinCov corrects fully at TCM-1, so its TCM-1 row differs by design.\n"
+    } else {
+        "\n"
+    };
+    format!(
+        "{t6}total dV percentiles, m/s: {}\n{joint}\n{t10}\n{t11}",
+        pct.join("  ")
+    )
+}

@@ -1,0 +1,241 @@
+//! `tcm design` and `tcm mc` as engine studies ([`marsnet_engine::Study`]): the engine owns the
+//! scenario, the output folder, samples, seeds, shards, merge, summary.json and the run.mcap
+//! header; these impls compute and write the analysis.
+//!
+//! * [`Design`]: the whole design ([`crate::selection::run_with`]); results
+//!   [`DesignSummary`]; files tcms.csv, trajectory.csv, `/tcm/scene` and `/log`, Fig. 7.
+//! * [`Mc`]: the design without the contour selection ([`Scope::MonteCarlo`]), its
+//!   [`Chain`] and [`McContext`] once; one [`mc::sample`] per trial; results
+//!   [`McResults`]; files samples.csv, `/tcm/sample`, `/tcm/bplane/<tcm>` and `/log`, the ΔV
+//!   histograms and B-plane scatters.
+
+use marsnet_dynamics::ephemeris::TabulatedEphemeris;
+use marsnet_engine::{Context, Outputs, Plan, Study, StudyError, StudyInfo, TrialKeys};
+use marsnet_stats::Shard;
+
+use crate::chain::Chain;
+use crate::design::{self, Scope, TcmDesign};
+use crate::mc;
+use crate::mc::record::SampleRecord;
+use crate::mc::results::{self, McContext, McResults};
+use crate::scenario::TcmScenario;
+use crate::summary::{DesignSummary, design_summary};
+use crate::{foxglove_log, plots, report, selection, tables};
+
+/// `tcm design`: Tables 4-5 and Fig. 7.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Design;
+
+/// What `tcm design` writes from: the design and the ephemeris it was computed on (the scene
+/// draws the planets' paths from it).
+#[derive(Debug)]
+pub struct DesignRun {
+    /// The ephemeris of the design.
+    pub ephemeris: TabulatedEphemeris,
+    /// The design.
+    pub design: TcmDesign,
+}
+
+/// The ephemeris of a scenario; a kernel that cannot be read is the input's fault.
+fn ephemeris(sc: &TcmScenario) -> Result<(TabulatedEphemeris, f64, f64), StudyError> {
+    design::ephemeris(sc).map_err(|e| StudyError::input("setting up the ephemeris", e))
+}
+
+impl Study for Design {
+    type Scenario = TcmScenario;
+    type Design = DesignRun;
+    type Record = ();
+    type Results = DesignSummary;
+
+    fn info(&self) -> StudyInfo {
+        StudyInfo {
+            command: "tcm",
+            subcommand: "design",
+            trials: None,
+        }
+    }
+
+    fn plan(&self, _: &TcmScenario) -> Option<Plan> {
+        None
+    }
+
+    fn announce(&self, sc: &TcmScenario, scenario_name: &str, _: Shard) -> String {
+        format!(
+            "tcm design: scenario {scenario_name}, launch {}, arrival {}, {} TCMs",
+            sc.trajectory.launch_utc,
+            sc.trajectory.arrival_utc,
+            sc.tcms.len()
+        )
+    }
+
+    fn design(&self, sc: &TcmScenario, _: &Context) -> Result<DesignRun, StudyError> {
+        let (eph, launch, arrival) = ephemeris(sc)?;
+        let d = selection::run_with(sc, &eph, launch, arrival)
+            .map_err(|e| StudyError::analysis("designing the trajectory", e))?;
+        Ok(DesignRun {
+            ephemeris: eph,
+            design: d,
+        })
+    }
+
+    fn trial(&self, _: &TcmScenario, _: &DesignRun, _: u64, _: u64) -> Result<(), StudyError> {
+        Ok(())
+    }
+
+    fn results(
+        &self,
+        sc: &TcmScenario,
+        run: &DesignRun,
+        _: &[()],
+    ) -> Result<DesignSummary, StudyError> {
+        Ok(design_summary(sc, &run.design))
+    }
+
+    fn report(&self, _: &TcmScenario, results: &DesignSummary) -> String {
+        report::design(results).text
+    }
+
+    fn write(
+        &self,
+        _: &TcmScenario,
+        run: &DesignRun,
+        results: &DesignSummary,
+        _: &[()],
+        out: &mut Outputs<'_>,
+    ) -> Result<(), StudyError> {
+        let d = &run.design;
+        out.csv("tcms.csv", &tables::tcms_csv(results))?;
+        out.csv("trajectory.csv", &tables::trajectory_csv(d))?;
+        let lines = report::design(results).summary_lines;
+        foxglove_log::write_design(out.mcap(), d, &run.ephemeris, &lines)
+            .map_err(StudyError::output)?;
+        plots::design(&out.plots_dir(), d)?;
+        Ok(())
+    }
+}
+
+/// `tcm mc`: Tables 6, 10 and 11.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Mc;
+
+/// What every sample of `tcm mc` shares.
+#[derive(Debug)]
+pub struct McDesign {
+    /// The design (no aimpoint selection).
+    pub design: TcmDesign,
+    /// The linear chain of the design.
+    pub chain: Chain,
+    /// The inputs of the statistics (deterministic chain, LinCov, Table 11).
+    pub context: McContext,
+}
+
+impl Study for Mc {
+    type Scenario = TcmScenario;
+    type Design = McDesign;
+    type Record = SampleRecord;
+    type Results = McResults;
+
+    fn info(&self) -> StudyInfo {
+        StudyInfo {
+            command: "tcm",
+            subcommand: "mc",
+            trials: Some(TrialKeys {
+                label: "samples",
+                count_key: "mc.samples",
+                seed_key: "mc.seed",
+            }),
+        }
+    }
+
+    fn plan(&self, sc: &TcmScenario) -> Option<Plan> {
+        Some(Plan {
+            trials: sc.mc.samples as u64,
+            seed: sc.mc.seed,
+        })
+    }
+
+    fn announce(&self, sc: &TcmScenario, scenario_name: &str, shard: Shard) -> String {
+        format!(
+            "tcm mc: scenario {scenario_name}, {} samples{}, seed {}, TCM-1/2 joint optimization {}",
+            sc.mc.samples,
+            if shard == Shard::whole() {
+                String::new()
+            } else {
+                format!(" (shard {shard})")
+            },
+            sc.mc.seed,
+            if sc.mc.joint_tcm12 { "on" } else { "off" }
+        )
+    }
+
+    fn design(&self, sc: &TcmScenario, ctx: &Context) -> Result<McDesign, StudyError> {
+        let held = ctx.shard.trials(sc.mc.samples as u64).len();
+        if held < 2 {
+            return Err(StudyError::input(
+                "sharding the samples",
+                format!(
+                    "shard {} of {} samples holds {held} samples; at least 2 are needed",
+                    ctx.shard, sc.mc.samples
+                ),
+            ));
+        }
+        let (eph, launch, arrival) = ephemeris(sc)?;
+        let d = design::run_with(sc, &eph, launch, arrival, Scope::MonteCarlo)
+            .map_err(|e| StudyError::analysis("designing the trajectory", e))?;
+        let chain =
+            Chain::new(sc, &d).map_err(|e| StudyError::analysis("setting up the TCM chain", e))?;
+        let context = mc::context(sc, &d, &chain)
+            .map_err(|e| StudyError::analysis("the deterministic chain and LinCov", e))?;
+        Ok(McDesign {
+            design: d,
+            chain,
+            context,
+        })
+    }
+
+    fn trial(
+        &self,
+        _: &TcmScenario,
+        d: &McDesign,
+        seed: u64,
+        index: u64,
+    ) -> Result<SampleRecord, StudyError> {
+        mc::sample(&d.chain, seed, index).map_err(|e| {
+            StudyError::analysis(format!("sample {index}: TCM-1/TCM-2 joint optimization"), e)
+        })
+    }
+
+    fn results(
+        &self,
+        _: &TcmScenario,
+        d: &McDesign,
+        records: &[SampleRecord],
+    ) -> Result<McResults, StudyError> {
+        results::results(&d.context, records).map_err(|e| StudyError::analysis("statistics", e))
+    }
+
+    fn report(&self, sc: &TcmScenario, results: &McResults) -> String {
+        report::mc(results, sc.mc.seed)
+    }
+
+    fn write(
+        &self,
+        sc: &TcmScenario,
+        _: &McDesign,
+        results: &McResults,
+        records: &[SampleRecord],
+        out: &mut Outputs<'_>,
+    ) -> Result<(), StudyError> {
+        out.csv(
+            "samples.csv",
+            &tables::samples_csv(&results.context.names, records),
+        )?;
+        let lines: Vec<String> = report::mc(results, sc.mc.seed)
+            .lines()
+            .map(str::to_string)
+            .collect();
+        foxglove_log::write_mc(out.mcap(), results, records, &lines).map_err(StudyError::output)?;
+        plots::mc(&out.plots_dir(), results, records)?;
+        Ok(())
+    }
+}

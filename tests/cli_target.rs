@@ -1,0 +1,589 @@
+//! End-to-end: `marsnet target sweep|design|mc` and `marsnet merge` of `target mc` shards, as a
+//! user runs them (the built binary).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn marsnet(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_marsnet"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("runs the binary")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// Every message of a run.mcap (CRCs checked): topic, schema, log and publish time, payload.
+fn mcap_messages(path: &Path) -> Vec<(String, String, u64, u64, Vec<u8>)> {
+    let bytes = std::fs::read(path).expect("read mcap");
+    mcap::MessageStream::new(&bytes)
+        .expect("mcap")
+        .map(|m| {
+            let m = m.expect("message");
+            (
+                m.channel.topic.clone(),
+                m.channel
+                    .schema
+                    .as_ref()
+                    .map(|s| s.name.clone())
+                    .unwrap_or_default(),
+                m.log_time,
+                m.publish_time,
+                m.data.to_vec(),
+            )
+        })
+        .collect()
+}
+
+/// Sorted names of the files in `dir` ending in `ext` (e.g. `.csv`).
+fn files(dir: &Path, ext: &str) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.ends_with(ext))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary"))
+        .expect("json")
+}
+
+#[test]
+fn cli_target_mc_three_shards_merged_equal_the_unsharded_run_file_by_file() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let base = ["-q", "target", "mc", "--trials", "30"];
+    let whole = marsnet(&[&base[..], &["--out", "whole"]].concat(), tmp.path());
+    assert!(whole.status.success(), "{}", text(&whole.stderr));
+    let mut dirs = Vec::new();
+    for k in 1..=3 {
+        let dir = format!("s{k}");
+        let out = marsnet(
+            &[&base[..], &["--shard", &format!("{k}/3"), "--out", &dir]].concat(),
+            tmp.path(),
+        );
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        for f in ["shard.json", "records.msgpack"] {
+            assert!(tmp.path().join(&dir).join(f).is_file(), "{dir} lacks {f}");
+        }
+        dirs.push(dir);
+    }
+    let mut args: Vec<&str> = vec!["-q", "merge"];
+    args.extend(dirs.iter().map(String::as_str));
+    args.extend(["--out", "merged"]);
+    let merged = marsnet(&args, tmp.path());
+    assert!(merged.status.success(), "{}", text(&merged.stderr));
+    let (w, m) = (tmp.path().join("whole"), tmp.path().join("merged"));
+    let (sw, sm) = (summary(&w), summary(&m));
+    assert_eq!(sw["results"], sm["results"], "summary.json results differ");
+    assert_eq!(sw["results"]["trials"], 30);
+    for k in [
+        "command",
+        "scenario",
+        "config_sha256",
+        "seed",
+        "marsnet_version",
+    ] {
+        assert_eq!(sw[k], sm[k], "summary.json {k}");
+    }
+    let csvs = files(&w, ".csv");
+    assert!(csvs.contains(&"trials.csv".to_string()), "{csvs:?}");
+    assert!(
+        csvs.contains(&"nominal_network.csv".to_string()),
+        "{csvs:?}"
+    );
+    assert_eq!(csvs, files(&m, ".csv"), "the same CSV files");
+    for f in &csvs {
+        assert_eq!(
+            std::fs::read(w.join(f)).expect("whole"),
+            std::fs::read(m.join(f)).expect("merged"),
+            "{f} differs"
+        );
+    }
+    let (mw, mm) = (
+        mcap_messages(&w.join("run.mcap")),
+        mcap_messages(&m.join("run.mcap")),
+    );
+    assert!(mw.iter().filter(|x| x.0 == "/target/trial").count() == 30);
+    assert_eq!(mw.len(), mm.len(), "number of run.mcap messages");
+    for (k, (a, b)) in mw.iter().zip(&mm).enumerate() {
+        assert_eq!(a, b, "run.mcap message {k} ({}) differs", a.0);
+    }
+    let plots = files(&w.join("plots"), "");
+    assert!(
+        plots.contains(&"fig8_landing_sites.svg".to_string()),
+        "{plots:?}"
+    );
+    assert_eq!(plots, files(&m.join("plots"), ""), "the same plots");
+    assert_eq!(text(&whole.stdout), text(&merged.stdout), "same report");
+    assert!(text(&whole.stdout).contains("Table 4"));
+
+    // Verified, not trusted: one changed byte in a shard's records is refused (exit 2).
+    let rec = tmp.path().join("s2/records.msgpack");
+    let mut bytes = std::fs::read(&rec).expect("records");
+    let last = bytes.len() - 1;
+    bytes[last] ^= 1;
+    std::fs::write(&rec, &bytes).expect("edit");
+    let edited = marsnet(&["merge", "s1", "s2", "s3", "--out", "m2"], tmp.path());
+    let err = text(&edited.stderr);
+    assert_eq!(edited.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("records.msgpack") && err.contains("hash"),
+        "{err}"
+    );
+    assert!(
+        !tmp.path().join("m2").exists(),
+        "a refused merge writes nothing"
+    );
+}
+
+#[test]
+fn cli_target_mc_decomposition_is_refused_for_a_shard() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = marsnet(
+        &[
+            "target",
+            "mc",
+            "--trials",
+            "4",
+            "--set",
+            "mc.decompose_trials=2",
+            "--shard",
+            "1/2",
+            "--out",
+            "s",
+        ],
+        tmp.path(),
+    );
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("runs only unsharded"), "{err}");
+    assert!(!tmp.path().join("s").exists());
+}
+
+#[test]
+fn cli_target_sweep_reproduces_table1_and_writes_the_output_directory() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = marsnet(&["--quiet", "target", "sweep", "--out", "run"], tmp.path());
+    let stdout = text(&out.stdout);
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstderr: {}",
+        out.status,
+        text(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "--quiet must keep stderr empty: {}",
+        text(&out.stderr)
+    );
+    // Paper Table 1, 10 cm/s at E-1 day: 10.028 / 163.926 km (see tests/paper_table1.rs for the
+    // tolerance check); the table on stdout must show this row.
+    let row = stdout
+        .lines()
+        .find(|l| l.starts_with("10 ") && l.contains("E-1 d"))
+        .unwrap_or_else(|| panic!("no 10 cm/s E-1 row in:\n{stdout}"));
+    let nums: Vec<f64> = row
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    println!("stdout row: {row}\nparsed: {nums:?}");
+    assert!(
+        (nums[1] - 10.028).abs() / 10.028 < 0.01,
+        "min distance {} vs paper 10.028",
+        nums[1]
+    );
+    assert!(
+        (nums[2] - 163.926).abs() / 163.926 < 0.03,
+        "max distance {} vs paper 163.926",
+        nums[2]
+    );
+
+    let dir = tmp.path().join("run");
+    for f in [
+        "summary.json",
+        "config.toml",
+        "table1.csv",
+        "landing_sites.csv",
+    ] {
+        assert!(dir.join(f).is_file(), "missing {f}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("read"))
+            .expect("json");
+    for k in [
+        "marsnet_version",
+        "command",
+        "scenario",
+        "config_sha256",
+        "seed",
+        "threads",
+        "wall_s",
+        "results",
+    ] {
+        assert!(summary.get(k).is_some(), "summary.json lacks {k}");
+    }
+    assert_eq!(summary["command"], "target sweep");
+    assert_eq!(summary["scenario"], "cerberus-network");
+    let rows = summary["results"]["rows"].as_array().expect("rows");
+    assert_eq!(rows.len(), 12, "12 distinct cases of Table 1");
+    for k in [
+        "vj_cm_s",
+        "separation_days",
+        "min_distance_km",
+        "max_distance_km",
+        "sites",
+    ] {
+        assert!(rows[0].get(k).is_some(), "row lacks {k}");
+    }
+    assert_eq!(rows[0]["sites"].as_array().map(|s| s.len()), Some(4));
+    let csv = std::fs::read_to_string(dir.join("table1.csv")).expect("csv");
+    assert!(
+        csv.starts_with("vj_cm_s,separation_days,min_distance_km,max_distance_km"),
+        "{csv}"
+    );
+    assert_eq!(csv.lines().count(), 13);
+
+    // The resolved config reproduces the run: feed it back with --config.
+    let again = marsnet(
+        &[
+            "-q",
+            "target",
+            "sweep",
+            "--config",
+            "run/config.toml",
+            "--out",
+            "run2",
+        ],
+        tmp.path(),
+    );
+    assert!(again.status.success(), "{}", text(&again.stderr));
+    let a = std::fs::read_to_string(dir.join("table1.csv")).expect("csv");
+    let b = std::fs::read_to_string(tmp.path().join("run2/table1.csv")).expect("csv");
+    assert_eq!(a, b, "resolved config.toml must reproduce the run");
+    let s2: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(tmp.path().join("run2/summary.json")).expect("read"),
+    )
+    .expect("json");
+    assert_eq!(s2["config_sha256"], summary["config_sha256"]);
+
+    // A second run into the same directory is refused without --force (exit 2), allowed with it.
+    let refused = marsnet(&["-q", "target", "sweep", "--out", "run"], tmp.path());
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(
+        text(&refused.stderr).contains("--force"),
+        "{}",
+        text(&refused.stderr)
+    );
+    let forced = marsnet(
+        &["-q", "target", "sweep", "--out", "run", "--force"],
+        tmp.path(),
+    );
+    assert!(forced.status.success());
+}
+
+#[test]
+fn cli_atmosphere_file_relative_to_the_scenario_file() {
+    // A user's own table beside the scenario, in the plain CSV format: an exponential profile.
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let sub = tmp.path().join("study");
+    std::fs::create_dir(&sub).expect("mkdir");
+    let mut csv = String::from("altitude_m,density_kg_m3\n");
+    for k in 0..=40 {
+        let h = k as f64 * 5000.0;
+        csv.push_str(&format!("{h},{}\n", 0.0158 * (-h / 11_100.0).exp()));
+    }
+    std::fs::write(sub.join("exp.csv"), csv).expect("write");
+    std::fs::write(
+        sub.join("s.toml"),
+        "[atmosphere]\nfile = \"exp.csv\"\nformat = \"csv\"\n[sweep]\nspeeds_cm_s = [10.0]\nseparations_days = []\n",
+    )
+    .expect("write");
+    let out = marsnet(
+        &[
+            "-q",
+            "target",
+            "sweep",
+            "--config",
+            "study/s.toml",
+            "--out",
+            "run",
+        ],
+        tmp.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let cfg = std::fs::read_to_string(tmp.path().join("run/config.toml")).expect("config");
+    let abs = sub.join("exp.csv");
+    assert!(
+        cfg.contains(&abs.display().to_string()),
+        "resolved config must hold the absolute path:\n{cfg}"
+    );
+    // The resolved config runs from another directory.
+    let other = tempfile::tempdir().expect("tempdir");
+    let cfg_path = tmp.path().join("run/config.toml");
+    let again = marsnet(
+        &[
+            "-q",
+            "target",
+            "sweep",
+            "--config",
+            cfg_path.to_str().expect("utf8"),
+            "--out",
+            "r2",
+        ],
+        other.path(),
+    );
+    assert!(again.status.success(), "{}", text(&again.stderr));
+}
+
+#[test]
+fn cli_target_design_writes_table2_and_is_identical_for_1_and_2_threads() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let one = marsnet(
+        &["-q", "--threads", "1", "target", "design", "--out", "t1"],
+        tmp.path(),
+    );
+    assert!(one.status.success(), "{}", text(&one.stderr));
+    let two = marsnet(
+        &["-q", "--threads", "2", "target", "design", "--out", "t2"],
+        tmp.path(),
+    );
+    assert!(two.status.success(), "{}", text(&two.stderr));
+    let stdout = text(&one.stdout);
+    println!("{stdout}");
+    assert!(
+        stdout.contains("Table 2") && stdout.lines().any(|l| l.starts_with("A ")),
+        "{stdout}"
+    );
+    assert_eq!(
+        stdout,
+        text(&two.stdout),
+        "stdout must not depend on the thread count"
+    );
+    for f in [
+        "table2.csv",
+        "fig3_demo.csv",
+        "fig4_linearity.csv",
+        "fig6_curves.csv",
+        "config.toml",
+    ] {
+        let a = std::fs::read(tmp.path().join("t1").join(f)).expect("file");
+        let b = std::fs::read(tmp.path().join("t2").join(f)).expect("file");
+        assert_eq!(a, b, "{f} differs between 1 and 2 threads");
+    }
+    let s: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(tmp.path().join("t1/summary.json")).expect("read"),
+    )
+    .expect("json");
+    assert_eq!(s["command"], "target design");
+    let r = &s["results"];
+    for k in ["central_site", "vj_m_s", "pairs", "demo", "linearity"] {
+        assert!(r.get(k).is_some(), "results lacks {k}");
+    }
+    let p = &r["pairs"][0];
+    for k in [
+        "name",
+        "downrange_km",
+        "crossrange_km",
+        "jettison_days",
+        "vj_hat",
+        "errors_km",
+    ] {
+        assert!(p.get(k).is_some(), "pair lacks {k}");
+    }
+    for k in ["r", "theta", "h"] {
+        assert!(p["vj_hat"][k].is_f64());
+    }
+    assert_eq!(p["errors_km"].as_array().map(|e| e.len()), Some(2));
+    assert!(r["demo"]["max_error_km"].is_f64());
+    let l = &r["linearity"][0];
+    for k in ["offset_deg", "direction", "error_km", "vj_m_s", "missed"] {
+        assert!(l.get(k).is_some(), "linearity point lacks {k}");
+    }
+    assert_eq!(
+        std::fs::read_to_string(tmp.path().join("t1/table2.csv"))
+            .expect("csv")
+            .lines()
+            .count(),
+        4
+    );
+}
+
+#[test]
+fn cli_target_design_no_root_exits_1() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = marsnet(
+        &[
+            "target",
+            "design",
+            "--set",
+            "design.jettison_speed_m_s=5",
+            "--out",
+            "x",
+        ],
+        tmp.path(),
+    );
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("does not reach 5 m/s"), "{err}");
+    assert!(!tmp.path().join("x").exists());
+}
+
+#[test]
+fn cli_target_mc_four_shards_merged_equal_the_unsharded_run() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let base = ["-q", "target", "mc", "--trials", "20", "--seed", "7"];
+    let whole = marsnet(&[&base[..], &["--out", "whole"]].concat(), tmp.path());
+    assert!(whole.status.success(), "{}", text(&whole.stderr));
+    let mut dirs = Vec::new();
+    for k in 1..=4 {
+        let shard = format!("{k}/4");
+        let dir = format!("s{k}");
+        let out = marsnet(
+            &[&base[..], &["--shard", &shard, "--out", &dir]].concat(),
+            tmp.path(),
+        );
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        dirs.push(dir);
+    }
+    let mut args: Vec<&str> = vec!["-q", "merge"];
+    args.extend(dirs.iter().map(String::as_str));
+    args.extend(["--out", "merged"]);
+    let merged = marsnet(&args, tmp.path());
+    assert!(merged.status.success(), "{}", text(&merged.stderr));
+    let read = |d: &str| -> serde_json::Value {
+        serde_json::from_str(
+            &std::fs::read_to_string(tmp.path().join(d).join("summary.json")).expect("read"),
+        )
+        .expect("json")
+    };
+    let (a, b) = (read("whole"), read("merged"));
+    assert_eq!(
+        a["results"], b["results"],
+        "merged results must equal the unsharded run"
+    );
+    for k in [
+        "command",
+        "scenario",
+        "config_sha256",
+        "seed",
+        "marsnet_version",
+    ] {
+        assert_eq!(a[k], b[k], "{k}");
+    }
+    let ta = std::fs::read(tmp.path().join("whole/trials.csv")).expect("csv");
+    let tb = std::fs::read(tmp.path().join("merged/trials.csv")).expect("csv");
+    assert_eq!(ta, tb, "merged trials.csv must equal the unsharded one");
+    assert_eq!(
+        text(&whole.stdout),
+        text(&merged.stdout),
+        "same table on stdout"
+    );
+    assert_eq!(a["results"]["trials"], 20);
+    for f in [
+        "run.mcap",
+        "plots/fig8_landing_sites.png",
+        "plots/fig8_landing_sites.svg",
+        "plots/hist_center_error.svg",
+        "plots/hist_shape_error.png",
+    ] {
+        assert!(tmp.path().join("whole").join(f).is_file(), "missing {f}");
+    }
+    for k in [
+        "center_error_km",
+        "shape_error_km",
+        "min_separation_km",
+        "max_separation_km",
+        "avg_separation_km",
+    ] {
+        for s in ["mean", "min", "max", "three_sigma", "p50", "p99"] {
+            assert!(a["results"][k][s].is_f64(), "results.{k}.{s}");
+        }
+    }
+    assert!(a["results"]["worst_shape_trial"]["trial"].is_u64());
+    assert_eq!(a["seed"], 7);
+
+    // Refusals: a shard missing, a shard of another seed.
+    let missing = marsnet(&["merge", "s1", "s2", "s3", "--out", "m2"], tmp.path());
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(
+        text(&missing.stderr).contains("shard 4/4 is missing"),
+        "{}",
+        text(&missing.stderr)
+    );
+    let other = marsnet(
+        &[
+            "-q", "target", "mc", "--trials", "20", "--seed", "8", "--shard", "4/4", "--out", "o4",
+        ],
+        tmp.path(),
+    );
+    assert!(other.status.success());
+    let mixed = marsnet(
+        &["merge", "s1", "s2", "s3", "o4", "--out", "m3"],
+        tmp.path(),
+    );
+    let err = text(&mixed.stderr);
+    assert_eq!(mixed.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("different") && (err.contains("seeds") || err.contains("scenarios")),
+        "{err}"
+    );
+    assert!(!tmp.path().join("m3").exists());
+}
+
+#[test]
+fn cli_design_and_mc_inputs_are_validated_with_exit_2() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    std::fs::write(tmp.path().join("nopairs.toml"), "[design]\npairs = []\n").expect("write");
+    for (args, needle) in [
+        (
+            vec!["target", "design", "--config", "nopairs.toml"],
+            "design.pairs",
+        ),
+        (
+            vec!["target", "design", "--set", "design.demo.headings_deg=[]"],
+            "design.demo.headings_deg",
+        ),
+        (
+            vec!["target", "mc", "--set", "mc.ensembles=[\"nope\"]"],
+            "allowed: marsgram2010-mc200-lat00n",
+        ),
+        (
+            vec!["target", "mc", "--set", "atmosphere.model=exponential"],
+            "mc.atmosphere",
+        ),
+        (vec!["target", "mc", "--trials", "0"], "mc.trials"),
+        (vec!["target", "mc", "--shard", "5/4"], "5/4"),
+    ] {
+        let out = marsnet(&args, tmp.path());
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+    // Without density dispersions an exponential nominal atmosphere is fine.
+    let out = marsnet(
+        &[
+            "-q",
+            "target",
+            "mc",
+            "--trials",
+            "2",
+            "--set",
+            "atmosphere.model=exponential",
+            "--set",
+            "mc.atmosphere=none",
+            "--out",
+            "e",
+        ],
+        tmp.path(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+}
