@@ -226,7 +226,7 @@ mod tests {
         let r = c(10.0071, Tolerance::Rel(0.01)).row();
         assert_eq!(
             r,
-            "| `unit_case` | hand | x | 10.000 km | 10.007 km | ±1 % |"
+            "| `unit_case` | x | hand | 10.000 km | 10.007 km | ±1 % |"
         );
         assert_eq!(row_id(&r), Some("unit_case"));
         let md = format!("a\n{BEGIN}\n| id | h |\n|---|\n{r}\n{END}\n| `x` | outside |\n");
