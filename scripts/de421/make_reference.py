@@ -18,7 +18,7 @@ Epochs (TDB Julian dates, deterministic): JD 2451545.0 + 270.375 k for k = 0..41
 (2000-01-01 to 2030-05), plus the Phoenix 2007 launch (2007-08-04 09:26:34 UTC ~ JD TDB
 2454316.894) and Mars arrival (2008-05-25 23:38 UTC ~ JD TDB 2454612.486) epochs.
 
-Output: tests/data/de421_earth_mars.csv with columns
+Output: crates/dynamics/tests/data/de421_earth_mars.csv with columns
 ``jd_tdb,body,x_km,y_km,z_km,vx_km_s,vy_km_s,vz_km_s`` (repr() precision, i.e. round-trip
 exact doubles), preceded by ``#`` comment lines saying how it was made.
 
@@ -49,7 +49,7 @@ def state(eph, name, jd):
 
 def main():
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    out = os.path.join(root, "tests", "data", "de421_earth_mars.csv")
+    out = os.path.join(root, "crates", "dynamics", "tests", "data", "de421_earth_mars.csv")
     eph = Ephemeris(de421)
     earth_share = 1.0 / (1.0 + eph.EMRAT)
 

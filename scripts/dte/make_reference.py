@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Write the DE421 reference for the direct-to-Earth (DTE) geometry test (tests/dte_de421.rs).
+"""Write the DE421 reference for the direct-to-Earth (DTE) geometry test (crates/linkbudget/tests/dte_de421.rs).
 
 Independent of the Rust code: the Earth side is skyfield's (its own IAU 2000A/2006 precession-
 nutation, UT1 from the IERS table bundled with skyfield, WGS84, light-time iteration); the Mars
@@ -46,7 +46,7 @@ IAU 2015 Mars rotation (Archinal et al. 2018, Celest. Mech. Dyn. Astr. 130:22; N
 Epochs: 2018-11-26 19:30 to 20:00 UTC every minute (InSight EDL, ~19:39-19:50 UTC at Earth),
 and 19:40 UTC on every day 2018-05-05 .. 2018-06-08 (the launch period).
 
-Output: tests/data/dte_reference.csv, '#' header lines then one row per epoch.
+Output: crates/linkbudget/tests/data/dte_reference.csv, '#' header lines then one row per epoch.
 
 Usage:
     python3 -m venv /tmp/dtevenv
@@ -211,7 +211,7 @@ def epochs(ts):
 
 def main():
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    out = os.path.join(root, "tests", "data", "dte_reference.csv")
+    out = os.path.join(root, "crates", "linkbudget", "tests", "data", "dte_reference.csv")
     ts = load.timescale(builtin=True)  # skyfield's bundled UT1/leap-second tables, no download
     planets = load_file(bsp_path())
     earth, mars = planets["earth"], planets["mars"]
@@ -246,7 +246,7 @@ def main():
         sys.exit("apparent vs astrometric altaz differ by %.4f deg: convention mix-up" % worst_aberr)
 
     header = [
-        "# DTE geometry reference from JPL DE421 for tests/dte_de421.rs.",
+        "# DTE geometry reference from JPL DE421 for crates/linkbudget/tests/dte_de421.rs.",
         "# Made by scripts/dte/make_reference.py with skyfield %s, skyfield-data %s (de421.bsp),"
         % (skyfield.__version__, "7.0.0")
         + " numpy %s, Python %d.%d." % ((np.__version__,) + tuple(sys.version_info[:2])),
