@@ -1,19 +1,8 @@
 //! End-to-end: the built `marsnet` binary, as a user runs it.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn marsnet(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_marsnet"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("runs the binary")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
+use common::{marsnet, text};
 
 #[test]
 fn cli_malformed_scenario_exits_2_naming_file_line_and_key() {

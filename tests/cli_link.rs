@@ -1,66 +1,15 @@
 //! End-to-end `marsnet link design|mc` and `marsnet merge` of `link mc` shards: the built
 //! binary, as a user runs it.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn marsnet(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_marsnet"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("runs the binary")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-/// Every message of a run.mcap (read with CRC checks): topic, schema, log and publish time and
-/// payload. Metadata records (argv differs between runs) are not messages.
-fn messages(path: &Path) -> Vec<(String, String, u64, u64, Vec<u8>)> {
-    let bytes = std::fs::read(path).expect("read run.mcap");
-    mcap::MessageStream::new(&bytes)
-        .expect("mcap")
-        .map(|m| {
-            let m = m.expect("message");
-            (
-                m.channel.topic.clone(),
-                m.channel
-                    .schema
-                    .as_ref()
-                    .map_or_else(String::new, |s| s.name.clone()),
-                m.log_time,
-                m.publish_time,
-                m.data.to_vec(),
-            )
-        })
-        .collect()
-}
-
-/// The files of an output folder (and of its plots/), sorted.
-fn files(dir: &Path, sub: &str) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir.join(sub))
-        .map(|rd| {
-            rd.flatten()
-                .filter(|e| e.path().is_file())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
-}
+use common::{assert_same_run, marsnet, marsnet_ok, marsnet_with, merge, summary, text};
 
 #[test]
 fn cli_link_design_writes_the_summary_contract() {
     let tmp = tempfile::tempdir().expect("tempdir");
-    let out = marsnet(&["-q", "link", "design", "--out", "ld"], tmp.path());
-    assert!(out.status.success(), "{}", text(&out.stderr));
-    let s: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(tmp.path().join("ld/summary.json")).expect("read"),
-    )
-    .expect("json");
+    marsnet_ok(&["-q", "link", "design", "--out", "ld"], tmp.path());
+    let s = summary(&tmp.path().join("ld"));
     let r = &s["results"];
     for k in [
         "entry",
@@ -146,62 +95,30 @@ fn cli_link_design_writes_the_summary_contract() {
 fn cli_link_mc_three_shards_merged_equal_the_unsharded_run() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let base = ["-q", "link", "mc", "--cases", "30", "--seed", "5"];
-    let run = |extra: &[&str]| {
-        let mut args: Vec<&str> = base.to_vec();
-        args.extend(extra);
-        let out = marsnet(&args, tmp.path());
-        assert!(out.status.success(), "{}", text(&out.stderr));
-        out
-    };
-    let whole = run(&["--threads", "2", "--out", "whole"]);
-    run(&["--threads", "1", "--out", "one"]);
+    let whole = marsnet_with(&base, &["--threads", "2", "--out", "whole"], tmp.path());
+    marsnet_with(&base, &["--threads", "1", "--out", "one"], tmp.path());
     for k in 1..=3 {
-        let shard = format!("{k}/3");
-        let out = format!("s{k}");
-        run(&["--shard", &shard, "--out", &out]);
+        let (shard, out) = (format!("{k}/3"), format!("s{k}"));
+        marsnet_with(&base, &["--shard", &shard, "--out", &out], tmp.path());
     }
-    let merged = marsnet(
-        &["-q", "merge", "s1", "s2", "s3", "--out", "merged"],
-        tmp.path(),
-    );
-    assert!(merged.status.success(), "{}", text(&merged.stderr));
+    let merged = merge(true, &["s1", "s2", "s3"], "merged", tmp.path());
     let dir = |d: &str| tmp.path().join(d);
-    let read = |d: &str| -> serde_json::Value {
-        serde_json::from_str(&std::fs::read_to_string(dir(d).join("summary.json")).expect("read"))
-            .expect("json")
-    };
-    let (w, one, m) = (read("whole"), read("one"), read("merged"));
+    let (w, one) = (summary(&dir("whole")), summary(&dir("one")));
     assert_eq!(w["results"], one["results"], "1 vs 2 threads");
-    assert_eq!(w["results"], m["results"], "merged shards vs unsharded");
-    for k in ["command", "scenario", "config_sha256", "seed"] {
-        assert_eq!(w[k], m[k], "summary.json {k}");
-    }
-    // Every table and the binary traces, byte for byte.
-    let whole_files = files(&dir("whole"), "");
+    // Every table, the binary traces, every run.mcap message and the figures.
+    let same = assert_same_run(&dir("whole"), &dir("merged"));
+    assert_eq!(
+        common::files(&dir("whole"), ""),
+        common::files(&dir("merged"), ""),
+        "file list"
+    );
     for f in ["traces.csv", "metrics.csv", "cases.csv", "case_traces.f32"] {
-        assert!(whole_files.iter().any(|x| x == f), "missing {f}");
+        assert!(same.tables.iter().any(|x| x == f), "missing {f}");
     }
-    assert_eq!(whole_files, files(&dir("merged"), ""), "file list");
-    for f in whole_files
-        .iter()
-        .filter(|f| f.ends_with(".csv") || f.ends_with(".f32") || *f == "config.toml")
-    {
-        let b = |d: &str| std::fs::read(dir(d).join(f)).expect("read");
-        assert_eq!(b("whole"), b("merged"), "{f}");
-    }
-    // Every run.mcap message (argv in the metadata record aside).
-    let msgs = messages(&dir("whole").join("run.mcap"));
+    let msgs = &same.messages;
     assert!(msgs.iter().any(|m| m.0 == "/link/case"));
     assert_eq!(msgs.iter().filter(|m| m.0 == "/link/case").count(), 30);
-    assert_eq!(
-        msgs,
-        messages(&dir("merged").join("run.mcap")),
-        "run.mcap messages"
-    );
-    // The same figures.
-    let plots = files(&dir("whole"), "plots");
-    assert!(!plots.is_empty());
-    assert_eq!(plots, files(&dir("merged"), "plots"), "plots");
+    assert!(!same.plots.is_empty());
     assert_eq!(text(&whole.stdout), text(&merged.stdout), "report");
     // The shard folders hold the engine's manifest and records.
     for k in 1..=3 {

@@ -1,128 +1,53 @@
 //! End-to-end: `marsnet target sweep|design|mc` and `marsnet merge` of `target mc` shards, as a
 //! user runs them (the built binary).
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn marsnet(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_marsnet"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("runs the binary")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-/// Every message of a run.mcap (CRCs checked): topic, schema, log and publish time, payload.
-fn mcap_messages(path: &Path) -> Vec<(String, String, u64, u64, Vec<u8>)> {
-    let bytes = std::fs::read(path).expect("read mcap");
-    mcap::MessageStream::new(&bytes)
-        .expect("mcap")
-        .map(|m| {
-            let m = m.expect("message");
-            (
-                m.channel.topic.clone(),
-                m.channel
-                    .schema
-                    .as_ref()
-                    .map(|s| s.name.clone())
-                    .unwrap_or_default(),
-                m.log_time,
-                m.publish_time,
-                m.data.to_vec(),
-            )
-        })
-        .collect()
-}
-
-/// Sorted names of the files in `dir` ending in `ext` (e.g. `.csv`).
-fn files(dir: &Path, ext: &str) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .map(|rd| {
-            rd.flatten()
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .filter(|n| n.ends_with(ext))
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("summary"))
-        .expect("json")
-}
+use common::{assert_same_run, marsnet, marsnet_with, merge, summary, text};
 
 #[test]
 fn cli_target_mc_three_shards_merged_equal_the_unsharded_run_file_by_file() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let base = ["-q", "target", "mc", "--trials", "30"];
-    let whole = marsnet(&[&base[..], &["--out", "whole"]].concat(), tmp.path());
-    assert!(whole.status.success(), "{}", text(&whole.stderr));
-    let mut dirs = Vec::new();
+    let whole = marsnet_with(&base, &["--out", "whole"], tmp.path());
     for k in 1..=3 {
         let dir = format!("s{k}");
-        let out = marsnet(
-            &[&base[..], &["--shard", &format!("{k}/3"), "--out", &dir]].concat(),
+        marsnet_with(
+            &base,
+            &["--shard", &format!("{k}/3"), "--out", &dir],
             tmp.path(),
         );
-        assert!(out.status.success(), "{}", text(&out.stderr));
         for f in ["shard.json", "records.msgpack"] {
             assert!(tmp.path().join(&dir).join(f).is_file(), "{dir} lacks {f}");
         }
-        dirs.push(dir);
     }
-    let mut args: Vec<&str> = vec!["-q", "merge"];
-    args.extend(dirs.iter().map(String::as_str));
-    args.extend(["--out", "merged"]);
-    let merged = marsnet(&args, tmp.path());
-    assert!(merged.status.success(), "{}", text(&merged.stderr));
+    let merged = merge(true, &["s1", "s2", "s3"], "merged", tmp.path());
     let (w, m) = (tmp.path().join("whole"), tmp.path().join("merged"));
-    let (sw, sm) = (summary(&w), summary(&m));
-    assert_eq!(sw["results"], sm["results"], "summary.json results differ");
-    assert_eq!(sw["results"]["trials"], 30);
-    for k in [
-        "command",
-        "scenario",
-        "config_sha256",
-        "seed",
-        "marsnet_version",
-    ] {
-        assert_eq!(sw[k], sm[k], "summary.json {k}");
-    }
-    let csvs = files(&w, ".csv");
+    let same = assert_same_run(&w, &m);
+    assert_eq!(same.summary["results"]["trials"], 30);
+    assert_eq!(
+        same.summary["marsnet_version"],
+        summary(&m)["marsnet_version"],
+        "summary.json marsnet_version"
+    );
+    let csvs = &same.tables;
     assert!(csvs.contains(&"trials.csv".to_string()), "{csvs:?}");
     assert!(
         csvs.contains(&"nominal_network.csv".to_string()),
         "{csvs:?}"
     );
-    assert_eq!(csvs, files(&m, ".csv"), "the same CSV files");
-    for f in &csvs {
-        assert_eq!(
-            std::fs::read(w.join(f)).expect("whole"),
-            std::fs::read(m.join(f)).expect("merged"),
-            "{f} differs"
-        );
-    }
-    let (mw, mm) = (
-        mcap_messages(&w.join("run.mcap")),
-        mcap_messages(&m.join("run.mcap")),
-    );
-    assert!(mw.iter().filter(|x| x.0 == "/target/trial").count() == 30);
-    assert_eq!(mw.len(), mm.len(), "number of run.mcap messages");
-    for (k, (a, b)) in mw.iter().zip(&mm).enumerate() {
-        assert_eq!(a, b, "run.mcap message {k} ({}) differs", a.0);
-    }
-    let plots = files(&w.join("plots"), "");
     assert!(
-        plots.contains(&"fig8_landing_sites.svg".to_string()),
-        "{plots:?}"
+        same.messages
+            .iter()
+            .filter(|x| x.0 == "/target/trial")
+            .count()
+            == 30
     );
-    assert_eq!(plots, files(&m.join("plots"), ""), "the same plots");
+    assert!(
+        same.plots.contains(&"fig8_landing_sites.svg".to_string()),
+        "{:?}",
+        same.plots
+    );
     assert_eq!(text(&whole.stdout), text(&merged.stdout), "same report");
     assert!(text(&whole.stdout).contains("Table 4"));
 
@@ -216,9 +141,7 @@ fn cli_target_sweep_reproduces_table1_and_writes_the_output_directory() {
     ] {
         assert!(dir.join(f).is_file(), "missing {f}");
     }
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).expect("read"))
-            .expect("json");
+    let summary = summary(&dir);
     for k in [
         "marsnet_version",
         "command",
@@ -269,10 +192,7 @@ fn cli_target_sweep_reproduces_table1_and_writes_the_output_directory() {
     let a = std::fs::read_to_string(dir.join("table1.csv")).expect("csv");
     let b = std::fs::read_to_string(tmp.path().join("run2/table1.csv")).expect("csv");
     assert_eq!(a, b, "resolved config.toml must reproduce the run");
-    let s2: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(tmp.path().join("run2/summary.json")).expect("read"),
-    )
-    .expect("json");
+    let s2 = common::summary(&tmp.path().join("run2"));
     assert_eq!(s2["config_sha256"], summary["config_sha256"]);
 
     // A second run into the same directory is refused without --force (exit 2), allowed with it.
@@ -379,10 +299,7 @@ fn cli_target_design_writes_table2_and_is_identical_for_1_and_2_threads() {
         let b = std::fs::read(tmp.path().join("t2").join(f)).expect("file");
         assert_eq!(a, b, "{f} differs between 1 and 2 threads");
     }
-    let s: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(tmp.path().join("t1/summary.json")).expect("read"),
-    )
-    .expect("json");
+    let s = summary(&tmp.path().join("t1"));
     assert_eq!(s["command"], "target design");
     let r = &s["results"];
     for k in ["central_site", "vj_m_s", "pairs", "demo", "linearity"] {
@@ -441,31 +358,16 @@ fn cli_target_design_no_root_exits_1() {
 fn cli_target_mc_four_shards_merged_equal_the_unsharded_run() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let base = ["-q", "target", "mc", "--trials", "20", "--seed", "7"];
-    let whole = marsnet(&[&base[..], &["--out", "whole"]].concat(), tmp.path());
-    assert!(whole.status.success(), "{}", text(&whole.stderr));
-    let mut dirs = Vec::new();
+    let whole = marsnet_with(&base, &["--out", "whole"], tmp.path());
     for k in 1..=4 {
-        let shard = format!("{k}/4");
-        let dir = format!("s{k}");
-        let out = marsnet(
-            &[&base[..], &["--shard", &shard, "--out", &dir]].concat(),
-            tmp.path(),
-        );
-        assert!(out.status.success(), "{}", text(&out.stderr));
-        dirs.push(dir);
+        let (shard, dir) = (format!("{k}/4"), format!("s{k}"));
+        marsnet_with(&base, &["--shard", &shard, "--out", &dir], tmp.path());
     }
-    let mut args: Vec<&str> = vec!["-q", "merge"];
-    args.extend(dirs.iter().map(String::as_str));
-    args.extend(["--out", "merged"]);
-    let merged = marsnet(&args, tmp.path());
-    assert!(merged.status.success(), "{}", text(&merged.stderr));
-    let read = |d: &str| -> serde_json::Value {
-        serde_json::from_str(
-            &std::fs::read_to_string(tmp.path().join(d).join("summary.json")).expect("read"),
-        )
-        .expect("json")
-    };
-    let (a, b) = (read("whole"), read("merged"));
+    let merged = merge(true, &["s1", "s2", "s3", "s4"], "merged", tmp.path());
+    let (a, b) = (
+        summary(&tmp.path().join("whole")),
+        summary(&tmp.path().join("merged")),
+    );
     assert_eq!(
         a["results"], b["results"],
         "merged results must equal the unsharded run"

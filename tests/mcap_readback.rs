@@ -2,25 +2,18 @@
 //! every message decoded with the schema stored in the file, compared with summary.json and
 //! trials.csv written by the same run.
 
+mod common;
+
 use std::collections::HashMap;
 use std::path::Path;
-use std::process::Command;
 
 use foxglove::messages::{LocationFix, Log, SceneUpdate};
 use prost::Message as _;
 use prost_types::FileDescriptorSet;
 
+/// Run the binary, asserting success.
 fn marsnet(args: &[&str], cwd: &Path) {
-    let out = Command::new(env!("CARGO_BIN_EXE_marsnet"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("runs");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::marsnet_ok(args, cwd);
 }
 
 /// Decode a flat protobuf message (scalars and strings only) by the field names of its schema:
@@ -161,10 +154,7 @@ fn mcap_target_mc_reads_back_with_crcs_and_matches_summary_and_csv() {
         bytes == again,
         "two runs with the same seed must write identical MCAP bytes"
     );
-    let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(tmp.path().join("a/summary.json")).expect("json"),
-    )
-    .expect("json");
+    let summary = common::summary(&tmp.path().join("a"));
     let csv = std::fs::read_to_string(tmp.path().join("a/trials.csv")).expect("csv");
     let (probes, records) = read_trials_csv(&csv);
     let ok = records.iter().filter(|r| r.ok).count();

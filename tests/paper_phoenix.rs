@@ -14,6 +14,7 @@ use marsnet_dynamics::ephemeris::{Body, Ephemeris, Vsop87Ephemeris};
 use marsnet_dynamics::lambert::{TransferType, c3_dla_rla, lambert_type};
 use marsnet_dynamics::time::{parse_utc, tdb_seconds_j2000};
 use marsnet_stats::gaussian_disc_probability;
+use marsnet_validation::{Check, Tolerance, verify};
 use nalgebra::{Matrix2, Vector2, Vector3};
 
 const MU_SUN: f64 = 1.327_124_400_18e20;
@@ -96,6 +97,7 @@ fn paper_table5_biased_aimpoint_impact_probability_within_3_percent() {
             0.8005e-4,
         ),
     ];
+    let mut checks = Vec::new();
     for ((name, _, _, vinf), ((bt, br), a, b, th, p_paper)) in lambert_arcs().into_iter().zip(table)
     {
         let b_imp = r * (1.0 + 2.0 * mu_mars / (r * vinf * vinf)).sqrt();
@@ -116,12 +118,23 @@ fn paper_table5_biased_aimpoint_impact_probability_within_3_percent() {
             vinf / 1e3,
             100.0 * rel
         );
-        assert!(rel < 0.03, "{name}: P {p} vs {p_paper}");
+        checks.push(Check {
+            test: "paper_table5_biased_aimpoint_impact_probability_within_3_percent",
+            case: format!("{name}: impact probability, Lambert v∞"),
+            truth: "Raofi Table 5",
+            unit: "",
+            expected: p_paper,
+            got: p,
+            tolerance: Tolerance::Rel(0.03),
+            decimals: 8,
+        });
     }
+    verify(&checks);
 }
 
 #[test]
 fn paper_phoenix_lambert_c3_within_3_percent() {
+    let mut checks = Vec::new();
     for (name, c3_paper, c3_km, vinf) in lambert_arcs() {
         let rel = (c3_km - c3_paper).abs() / c3_paper;
         println!(
@@ -129,6 +142,16 @@ fn paper_phoenix_lambert_c3_within_3_percent() {
             100.0 * rel,
             vinf / 1000.0
         );
-        assert!(rel < 0.03, "{name}: C3 {c3_km} vs {c3_paper}");
+        checks.push(Check {
+            test: "paper_phoenix_lambert_c3_within_3_percent",
+            case: format!("{name}: C3 of the VSOP87 Lambert arc"),
+            truth: "Raofi Table 4",
+            unit: "km²/s²",
+            expected: c3_paper,
+            got: c3_km,
+            tolerance: Tolerance::Rel(0.03),
+            decimals: 2,
+        });
     }
+    verify(&checks);
 }

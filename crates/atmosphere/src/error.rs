@@ -134,8 +134,10 @@ pub enum AtmosphereError {
     /// A table file could not be read, or its text does not have the format's layout (header,
     /// columns, field counts, numbers). The cause is the located reader error, which names the
     /// file, the line, the column and what is allowed.
+    /// (Boxed: the density look-up in the integrator's hot loop returns this error type, and a
+    /// larger error makes every `Result<f64, AtmosphereError>` larger.)
     #[error("cannot load atmosphere table `{}`", .0.origin())]
-    Table(#[from] TableError),
+    Table(#[source] Box<TableError>),
 
     /// No embedded table has this name.
     #[error("unknown embedded atmosphere table `{name}`; available: {allowed}")]
@@ -281,4 +283,10 @@ pub enum AtmosphereError {
         /// What the parameter must satisfy.
         requirement: &'static str,
     },
+}
+
+impl From<TableError> for AtmosphereError {
+    fn from(e: TableError) -> Self {
+        Self::Table(Box::new(e))
+    }
 }

@@ -33,13 +33,15 @@
 //! [`policy`], [`csv`], [`marsgram`], [`format`](mod@format) (files), [`embedded`],
 //! [`exponential`], [`error`];
 //! dispersions: [`ensemble`], [`ensemble_marsgram`], [`ensemble_csv`], [`kl`], [`kl_csv`],
-//! [`dispersion_embedded`], `interp` (profile interpolation, private). Every text format is
+//! [`dispersion_embedded`], [`dispersion`] (the Monte Carlo dispersion every analysis shares:
+//! config, draw, loaded model, dispersed table), `interp` (profile interpolation, private). Every text format is
 //! read by the shared located-error reader [`marsnet_scenario::table`]; its errors arrive as
 //! [`AtmosphereError::Table`] with the reader's error as the cause.
 
 mod columns;
 pub mod csv;
 mod density_text;
+pub mod dispersion;
 pub mod dispersion_embedded;
 pub mod embedded;
 pub mod ensemble;
@@ -62,6 +64,7 @@ pub mod vacuum;
 #[cfg(test)]
 mod test_support;
 
+pub use dispersion::{AtmosphereDispersion, AtmosphereDraw, DispersionError, DispersionModel};
 pub use dispersion_embedded::{
     MARSGRAM2010_MC200_KL, MARSGRAM2010_MC200_LAT00N, MARSGRAM2010_MC200_LAT20N, ensemble_names,
     kl_model_names,

@@ -2,6 +2,7 @@
 //!
 //! * [`body`] — the planet as data (μ, R, J2, rotation), Albert & Schaub's Mars by default.
 //! * [`mars`] — every Mars constant, in named sets with their sources (the one mission model).
+//! * [`entry`] — the entry interface state as scenarios give it (degrees, units in names).
 //! * [`frames`] — inertial ↔ planet-fixed ↔ planet-relative (lat, lon, alt, V, γ, ψ); RTN.
 //! * [`sphere`] — great-circle distance, azimuth and destination point.
 //! * [`gravity`], [`vehicle`], [`eom`] — J2 gravity, drag and lift, Cartesian and spherical
@@ -21,6 +22,7 @@
 pub mod body;
 pub mod bplane;
 pub mod conics;
+pub mod entry;
 pub mod eom;
 pub mod ephemeris;
 pub mod frames;

@@ -14,6 +14,14 @@ fn eom(body: Body) -> CartesianEom<'static> {
     }
 }
 
+/// Mars as a point mass (no J2), for comparison with the two-body solution.
+fn point_mass_mars() -> Body {
+    Body {
+        j2: 0.0,
+        ..Body::mars_albert_schaub()
+    }
+}
+
 fn tight() -> Options<6> {
     let atol = Vector6::new(1e-6, 1e-6, 1e-6, 1e-9, 1e-9, 1e-9);
     Options::new(1e-13, 1.0).with_atol(atol)
@@ -21,10 +29,7 @@ fn tight() -> Options<6> {
 
 #[test]
 fn analytic_kepler_ellipse_10_revolutions_within_1_m() {
-    let body = Body {
-        j2: 0.0,
-        ..Body::mars_albert_schaub()
-    };
+    let body = point_mass_mars();
     let el = Elements {
         a_m: 10_000e3,
         e: 0.3,
@@ -51,10 +56,7 @@ fn analytic_kepler_ellipse_10_revolutions_within_1_m() {
 
 #[test]
 fn analytic_kepler_backward_propagation_within_1_m() {
-    let body = Body {
-        j2: 0.0,
-        ..Body::mars_albert_schaub()
-    };
+    let body = point_mass_mars();
     // A hyperbolic approach like the carrier's: back from periapsis for one day.
     let el = Elements {
         a_m: -1_200e3,

@@ -10,7 +10,7 @@
 
 mod common;
 
-use common::{De421Row as Row, de421_reference as load};
+use common::{De421Row as Row, RowError, de421_reference as load, row_error, seconds_per_call};
 
 use marsnet_dynamics::ephemeris::frames::{
     ecliptic_to_icrf, ecliptic_to_icrf_iau2006, icrf_to_ecliptic, icrf_to_ecliptic_iau2006,
@@ -91,13 +91,12 @@ fn vsop87_positions_and_velocities_match_de421() {
         "jd_tdb", "body", "|dr| km", "|dv| m/s"
     );
     for row in &rows {
-        let s = eph
-            .state_icrf(row.body, tdb_seconds_from_jd_tdb(row.jd_tdb))
-            .expect("VSOP87 state");
-        let r = Vector3::new(s[0], s[1], s[2]);
-        let v = Vector3::new(s[3], s[4], s[5]);
-        let dr = (r - row.r_m).norm();
-        let dv = (v - row.v_m_s).norm();
+        let RowError {
+            r_m: r,
+            dr_m: dr,
+            dv_m_s: dv,
+            ..
+        } = row_error(&eph, row);
         println!(
             "{:>12.3} {:>6} {:>12.3} {:>10.5}   expected r = {:.6e} km  got {:.6e} km",
             row.jd_tdb,
@@ -188,22 +187,13 @@ fn vsop87_state_cost() {
     let n = 300;
     let mut acc = 0.0;
     for body in [Body::Earth, Body::Mars, Body::Jupiter] {
-        let start = std::time::Instant::now();
-        for k in 0..n {
-            let s = eph
-                .state_icrf(body, 2.4e8 + 3600.0 * f64::from(k))
-                .expect("state");
-            acc += s[0];
-        }
-        let per_state = start.elapsed().as_secs_f64() / f64::from(n);
-        let start = std::time::Instant::now();
-        for k in 0..n {
-            let r = eph
-                .position_icrf(body, 2.4e8 + 3600.0 * f64::from(k))
-                .expect("position");
-            acc += r[0];
-        }
-        let per_pos = start.elapsed().as_secs_f64() / f64::from(n);
+        let t = |k: u32| 2.4e8 + 3600.0 * f64::from(k);
+        let (per_state, sum) =
+            seconds_per_call(n, |k| eph.state_icrf(body, t(k)).expect("state")[0]);
+        acc += sum;
+        let (per_pos, sum) =
+            seconds_per_call(n, |k| eph.position_icrf(body, t(k)).expect("position")[0]);
+        acc += sum;
         println!(
             "{body}: {:.1} µs per state_icrf, {:.1} µs per position_icrf",
             per_state * 1e6,

@@ -23,7 +23,9 @@
 
 mod common;
 
-use common::{de421_kernel as kernel, de421_reference as load};
+use common::{
+    RowError, de421_kernel as kernel, de421_reference as load, row_error, seconds_per_call,
+};
 
 use std::path::Path;
 
@@ -31,7 +33,6 @@ use marsnet_dynamics::ephemeris::spk::{NAIF_EARTH, NAIF_JUPITER_BARYCENTER, NAIF
 use marsnet_dynamics::ephemeris::{
     AU_M, Body, Ephemeris, EphemerisError, SpkEphemeris, TabulatedEphemeris,
 };
-use marsnet_dynamics::time::tdb_seconds_from_jd_tdb;
 use nalgebra::Vector3;
 
 /// Position tolerance, m (see `de421_bsp_matches_reference_table` for the measured worst case
@@ -94,13 +95,12 @@ fn de421_bsp_matches_reference_table() {
         "jd_tdb", "body", "|dr| mm", "|dv| m/s"
     );
     for row in &rows {
-        let s = eph
-            .state_icrf(row.body, tdb_seconds_from_jd_tdb(row.jd_tdb))
-            .expect("DE421 SPK state");
-        let r = Vector3::new(s[0], s[1], s[2]);
-        let v = Vector3::new(s[3], s[4], s[5]);
-        let dr = (r - row.r_m).norm();
-        let dv = (v - row.v_m_s).norm();
+        let RowError {
+            r_m: r,
+            v_m_s: v,
+            dr_m: dr,
+            dv_m_s: dv,
+        } = row_error(&eph, row);
         println!(
             "{:>12.3} {:>6} {:>12.4} {:>12.3e}",
             row.jd_tdb,
@@ -213,14 +213,11 @@ fn de421_bsp_ids_coverage_jupiter_and_cost() {
     let n = 20_000;
     let mut acc = 0.0;
     for body in [Body::Earth, Body::Mars, Body::Jupiter] {
-        let start = std::time::Instant::now();
-        for k in 0..n {
-            let s = eph
-                .state_icrf(body, 2.4e8 + 37.0 * f64::from(k))
-                .expect("state");
-            acc += s[0];
-        }
-        let per = start.elapsed().as_secs_f64() / f64::from(n);
+        let (per, sum) = seconds_per_call(n, |k| {
+            eph.state_icrf(body, 2.4e8 + 37.0 * f64::from(k))
+                .expect("state")[0]
+        });
+        acc += sum;
         println!("{body}: {:.2} µs per state_icrf", per * 1e6);
     }
     assert!(acc.is_finite());

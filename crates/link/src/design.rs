@@ -21,15 +21,23 @@ use crate::relay::{
     AssetPoint, Epoch, LanderApproach, LinkSample, RelayAsset, RelayError, Transmitter,
     build_assets, evaluate, lander_approach,
 };
-use crate::scenario::LinkScenario;
+use crate::scenario::{EpochError, LinkScenario, utc_tdb_s};
 use crate::track::{LanderState, LanderTrack};
 
 /// Failure of `link design`.
 #[derive(Debug, thiserror::Error)]
 pub enum DesignError {
-    /// A scenario value that only fails when used.
-    #[error("scenario: {0}")]
-    Scenario(String),
+    /// A scenario UTC epoch does not parse.
+    #[error("scenario epoch")]
+    Epoch(#[from] EpochError),
+    /// A scenario key names an asset the scenario does not define (`key` names the key).
+    #[error("{key} `{name}` not found")]
+    UnknownAsset {
+        /// Scenario key.
+        key: &'static str,
+        /// The name it gives.
+        name: String,
+    },
     /// Ephemeris.
     #[error("ephemeris")]
     Ephemeris(#[from] EphemerisError),
@@ -119,13 +127,11 @@ pub struct LinkDesign {
 /// # Errors
 /// [`DesignError`].
 pub fn ephemeris(sc: &LinkScenario) -> Result<(TabulatedEphemeris, f64), DesignError> {
-    let entry = sc.entry_tdb_s().map_err(DesignError::Scenario)?;
+    let entry = sc.entry_tdb_s()?;
     let mut t0 = entry;
     let mut t1 = entry;
     for c in &sc.dte.cases {
-        let t = marsnet_dynamics::time::parse_utc(&c.entry_utc)
-            .map(marsnet_dynamics::time::tdb_seconds_j2000)
-            .map_err(|e| DesignError::Scenario(format!("dte entry_utc: {e}")))?;
+        let t = utc_tdb_s("dte.cases.entry_utc", &c.entry_utc)?;
         t0 = t0.min(t);
         t1 = t1.max(t);
     }
@@ -276,11 +282,9 @@ pub fn run_with(
     let orbiter = results
         .iter()
         .find(|r| r.asset.name == sc.phasing.orbiter)
-        .ok_or_else(|| {
-            DesignError::Scenario(format!(
-                "phasing.orbiter `{}` not found",
-                sc.phasing.orbiter
-            ))
+        .ok_or_else(|| DesignError::UnknownAsset {
+            key: "phasing.orbiter",
+            name: sc.phasing.orbiter.clone(),
         })?;
     let phasing = phasing_map(
         &sc.phasing,
@@ -295,17 +299,18 @@ pub fn run_with(
         .flybys
         .iter()
         .find(|f| f.name == sc.marco_map.flyby)
-        .ok_or_else(|| {
-            DesignError::Scenario(format!(
-                "marco_map.flyby `{}` not found",
-                sc.marco_map.flyby
-            ))
+        .ok_or_else(|| DesignError::UnknownAsset {
+            key: "marco_map.flyby",
+            name: sc.marco_map.flyby.clone(),
         })?;
     let template = results
         .iter()
         .find(|r| r.asset.name == flyby_cfg.name)
         .map(|r| r.asset.clone())
-        .ok_or_else(|| DesignError::Scenario("marco_map.flyby not built".into()))?;
+        .ok_or_else(|| DesignError::UnknownAsset {
+            key: "marco_map.flyby",
+            name: flyby_cfg.name.clone(),
+        })?;
     let marco = marco_map(
         &sc.marco_map,
         flyby_cfg,

@@ -52,7 +52,9 @@ use nalgebra::Vector3;
 use serde::Serialize;
 
 use crate::edl::Antenna;
-use crate::scenario::{FlybyConfig, LinkScenario, OrbiterConfig, StationConfig, load_pattern};
+use crate::scenario::{
+    FlybyConfig, LinkScenario, OrbiterConfig, PatternLoadError, StationConfig, load_pattern,
+};
 use crate::track::{LanderState, LanderTrack};
 
 /// Failure building or evaluating a relay asset.
@@ -92,8 +94,8 @@ pub enum RelayError {
     #[error("Earth orientation")]
     Earth(#[from] EarthError),
     /// Antenna pattern.
-    #[error("antenna pattern: {0}")]
-    Pattern(String),
+    #[error("antenna pattern")]
+    Pattern(#[from] PatternLoadError),
     /// A UTC epoch of the scenario (`key` names it).
     #[error("{key}")]
     Epoch {
@@ -103,6 +105,9 @@ pub enum RelayError {
         #[source]
         source: marsnet_dynamics::time::TimeError,
     },
+    /// `orbiter_gravity` names no Mars constants set.
+    #[error("orbiter_gravity: unknown Mars constants set `{0}`")]
+    UnknownMarsSet(String),
     /// The asset named for the phasing map is not an orbiter.
     #[error("phasing.orbiter `{0}` is not an orbiter")]
     NotAnOrbiter(String),
@@ -194,8 +199,8 @@ impl Transmitter {
     /// [`RelayError::Pattern`].
     pub fn from_scenario(sc: &LinkScenario) -> Result<Self, RelayError> {
         Ok(Self {
-            wpa: load_pattern(&sc.transmitter.wpa_pattern).map_err(RelayError::Pattern)?,
-            helix: load_pattern(&sc.transmitter.helix_pattern).map_err(RelayError::Pattern)?,
+            wpa: load_pattern(&sc.transmitter.wpa_pattern)?,
+            helix: load_pattern(&sc.transmitter.helix_pattern)?,
         })
     }
 
@@ -261,14 +266,17 @@ pub struct Epoch<'a> {
 ///
 /// # Errors
 /// [`RelayError::Orbiter`], [`RelayError::Ephemeris`].
-pub fn build_orbiter(cfg: &OrbiterConfig, ep: Epoch<'_>) -> Result<Orbiter, RelayError> {
+pub fn build_orbiter(
+    cfg: &OrbiterConfig,
+    gravity: OrbiterGravity,
+    ep: Epoch<'_>,
+) -> Result<Orbiter, RelayError> {
     let err = |source| RelayError::Orbiter {
         name: cfg.name.clone(),
         source,
     };
     let t = ep.entry_tdb_s;
     let sun = -ep.eph.position_icrf(Planet::Mars, t)?;
-    let gravity = OrbiterGravity::mars();
     let frame = MarsEquatorFrame::of_date(t);
     let r_p = MARS_MEAN_RADIUS_M + cfg.periapsis_altitude_km * 1e3;
     let r_a = MARS_MEAN_RADIUS_M + cfg.apoapsis_altitude_km * 1e3;
@@ -352,6 +360,16 @@ pub fn lander_approach(
     })
 }
 
+/// The orbiters' gravity: the μ, J2 and J2 radius of the scenario's `orbiter_gravity` set.
+///
+/// # Errors
+/// [`RelayError::UnknownMarsSet`].
+pub fn orbiter_gravity(sc: &LinkScenario) -> Result<OrbiterGravity, RelayError> {
+    marsnet_dynamics::mars::set(&sc.orbiter_gravity)
+        .map(OrbiterGravity::of)
+        .ok_or_else(|| RelayError::UnknownMarsSet(sc.orbiter_gravity.clone()))
+}
+
 impl RelayAsset {
     /// An orbiter asset.
     ///
@@ -366,8 +384,8 @@ impl RelayAsset {
             name: cfg.name.clone(),
             kind: AssetKind::Orbiter,
             params: sc.link_params(&cfg.receiver),
-            rx_pattern: load_pattern(&cfg.receiver.pattern).map_err(RelayError::Pattern)?,
-            geometry: AssetGeometry::Orbiter(build_orbiter(cfg, ep)?),
+            rx_pattern: load_pattern(&cfg.receiver.pattern)?,
+            geometry: AssetGeometry::Orbiter(build_orbiter(cfg, orbiter_gravity(sc)?, ep)?),
         })
     }
 
@@ -395,7 +413,7 @@ impl RelayAsset {
             name: cfg.name.clone(),
             kind: AssetKind::Flyby,
             params: sc.link_params(&cfg.receiver),
-            rx_pattern: load_pattern(&cfg.receiver.pattern).map_err(RelayError::Pattern)?,
+            rx_pattern: load_pattern(&cfg.receiver.pattern)?,
             geometry,
         })
     }
@@ -409,7 +427,7 @@ impl RelayAsset {
             name: cfg.name.clone(),
             kind: AssetKind::Station,
             params: sc.link_params(&cfg.receiver),
-            rx_pattern: load_pattern(&cfg.receiver.pattern).map_err(RelayError::Pattern)?,
+            rx_pattern: load_pattern(&cfg.receiver.pattern)?,
             geometry: AssetGeometry::Station {
                 station: EarthStation::new(&cfg.name, cfg.lat_deg, cfg.lon_deg, cfg.height_m),
                 mask_deg: cfg.elevation_mask_deg,
@@ -626,21 +644,31 @@ mod tests {
     /// P_rx = 40 + 7 − 1.5 + 5 − 1.0 − 144.523657 (FSL at 401.6 MHz, 1000 km) − 0.5 − 1.0
     /// = −96.523657 dBm; margin 28.476343 dB; elevation 90°, tx and rx cone 0°.
     /// The same asset on the far side of Mars is occulted, elevation −90°.
-    #[test]
-    fn hand_computed_overhead_and_occulted() {
-        let tx = Transmitter {
+    /// Flat patterns: WPA 3, helix 7 (dB) in every direction.
+    fn flat_transmitter() -> Transmitter {
+        Transmitter {
             wpa: flat(3.0),
             helix: flat(7.0),
-        };
-        let a = asset();
-        let r = MARS_EQUATORIAL_RADIUS_M;
-        let lander = LanderState {
+        }
+    }
+
+    /// The lander at t = 500 s on the +x axis at radius `r`, helix pointing up (+x).
+    fn helix_lander_on_x(r: f64) -> LanderState {
+        LanderState {
             t_s: 500.0,
             r_fixed_m: Vector3::new(r, 0.0, 0.0),
             antenna: Antenna::LanderHelix,
             boresight: Vector3::x(),
             clock_ref: Vector3::z(),
-        };
+        }
+    }
+
+    #[test]
+    fn hand_computed_overhead_and_occulted() {
+        let tx = flat_transmitter();
+        let a = asset();
+        let r = MARS_EQUATORIAL_RADIUS_M;
+        let lander = helix_lander_on_x(r);
         let up = AssetPoint {
             t_s: 500.0,
             r_fixed_m: Vector3::new(r + 1.0e6, 0.0, 0.0),
@@ -677,18 +705,9 @@ mod tests {
     /// occulting spheroid passes through it) but not an asset below its horizon.
     #[test]
     fn lander_below_reference_surface_sees_the_sky() {
-        let tx = Transmitter {
-            wpa: flat(3.0),
-            helix: flat(7.0),
-        };
+        let tx = flat_transmitter();
         let r = MARS_EQUATORIAL_RADIUS_M - 2600.0;
-        let lander = LanderState {
-            t_s: 500.0,
-            r_fixed_m: Vector3::new(r, 0.0, 0.0),
-            antenna: Antenna::LanderHelix,
-            boresight: Vector3::x(),
-            clock_ref: Vector3::z(),
-        };
+        let lander = helix_lander_on_x(r);
         let mk = |p: Vector3<f64>| AssetPoint {
             t_s: 500.0,
             r_fixed_m: p,

@@ -9,9 +9,9 @@
 //! `builtin:<name>` selects one of the stand-ins compiled into the binary
 //! ([`BUILTIN_PATTERNS`]), anything else is a path (relative to the scenario file).
 
-use marsnet_dynamics::time::{parse_utc, tdb_seconds_j2000};
+use marsnet_dynamics::time::{TimeError, parse_utc, tdb_seconds_j2000};
 use marsnet_linkbudget::budget::{INSIGHT_UHF_HZ, LinkParams, PlasmaWindow};
-use marsnet_linkbudget::pattern::GainPattern;
+use marsnet_linkbudget::pattern::{GainPattern, PatternError};
 use marsnet_scenario::{Invalid, Validate, check};
 use serde::{Deserialize, Serialize};
 
@@ -41,26 +41,65 @@ pub const BUILTIN_PATTERNS: &[(&str, &str)] = &[
     ),
 ];
 
+/// Why an antenna pattern named by a scenario value could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum PatternLoadError {
+    /// `builtin:<name>` names no compiled-in pattern.
+    #[error("unknown builtin pattern `{name}`; known: {known}")]
+    UnknownBuiltin {
+        /// The name asked for.
+        name: String,
+        /// The compiled-in names, comma-separated.
+        known: String,
+    },
+    /// The pattern reader's error (it names the file or builtin and the line).
+    #[error(transparent)]
+    Read(#[from] PatternError),
+}
+
+/// A scenario UTC epoch that does not parse (`key` names it).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{key}")]
+pub struct EpochError {
+    /// Scenario key.
+    pub key: &'static str,
+    /// Cause.
+    #[source]
+    pub source: TimeError,
+}
+
 /// Load an antenna pattern named by a scenario value (`builtin:<name>` or a file path).
 ///
 /// # Errors
-/// An unknown builtin name (the message lists the known ones) or the pattern reader's error.
-pub fn load_pattern(spec: &str) -> Result<GainPattern, String> {
+/// [`PatternLoadError`]: an unknown builtin name (the message lists the known ones) or the
+/// pattern reader's error.
+pub fn load_pattern(spec: &str) -> Result<GainPattern, PatternLoadError> {
     if let Some(name) = spec.strip_prefix("builtin:") {
         let (_, text) = BUILTIN_PATTERNS
             .iter()
             .find(|(n, _)| *n == name)
-            .ok_or_else(|| {
-                let known: Vec<_> = BUILTIN_PATTERNS.iter().map(|(n, _)| *n).collect();
-                format!(
-                    "unknown builtin pattern `{name}`; known: {}",
-                    known.join(", ")
-                )
+            .ok_or_else(|| PatternLoadError::UnknownBuiltin {
+                name: name.to_string(),
+                known: BUILTIN_PATTERNS
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .collect::<Vec<_>>()
+                    .join(", "),
             })?;
-        GainPattern::from_csv(text, spec).map_err(|e| e.to_string())
+        Ok(GainPattern::from_csv(text, spec)?)
     } else {
-        GainPattern::from_file(spec).map_err(|e| e.to_string())
+        Ok(GainPattern::from_file(spec)?)
     }
+}
+
+/// TDB seconds past J2000 of the UTC epoch `value` of scenario key `key`.
+///
+/// # Errors
+/// [`EpochError`] naming the key.
+pub fn utc_tdb_s(key: &'static str, value: &str) -> Result<f64, EpochError> {
+    parse_utc(value)
+        .map(tdb_seconds_j2000)
+        .map_err(|source| EpochError { key, source })
 }
 
 /// Epochs and the landing site.
@@ -458,17 +497,7 @@ impl Default for MarcoMapConfig {
     }
 }
 
-/// Which atmosphere dispersion the Monte Carlo uses (the models of 10-target.md).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum AtmosphereDispersion {
-    /// The nominal table for every case.
-    None,
-    /// One Mars-GRAM Monte Carlo profile per case, uniformly from the pooled ensembles.
-    Ensemble,
-    /// Karhunen–Loève synthesis with standard-normal coefficients.
-    Kl,
-}
+pub use marsnet_atmosphere::dispersion::AtmosphereDispersion;
 
 /// `link mc`: dispersions (each with its distribution in the key name) and the trace set-up.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -559,6 +588,9 @@ pub struct LinkScenario {
     pub edl: EdlConfig,
     /// Lander transmitter.
     pub transmitter: TransmitterConfig,
+    /// The Mars constants set of the orbiters' secular-J2 model (a
+    /// [`marsnet_dynamics::mars::set`] name; its μ, J2 and J2 radius are used).
+    pub orbiter_gravity: String,
     /// Orbiters (TOML `[[orbiter]]`).
     #[serde(rename = "orbiter")]
     pub orbiters: Vec<OrbiterConfig>,
@@ -586,6 +618,7 @@ impl Default for LinkScenario {
             timeline: TimelineConfig::default(),
             edl: EdlConfig::insight(),
             transmitter: TransmitterConfig::default(),
+            orbiter_gravity: marsnet_dynamics::mars::NSSDC_ORBITER.name.into(),
             orbiters: vec![OrbiterConfig::default()],
             flybys: vec![
                 FlybyConfig {
@@ -628,17 +661,17 @@ impl LinkScenario {
     /// Entry epoch, TDB seconds past J2000.
     ///
     /// # Errors
-    /// The epoch does not parse (message names the key).
-    pub fn entry_tdb_s(&self) -> Result<f64, String> {
-        utc_key("mission.entry_utc", &self.mission.entry_utc)
+    /// [`EpochError`]: the epoch does not parse.
+    pub fn entry_tdb_s(&self) -> Result<f64, EpochError> {
+        utc_tdb_s("mission.entry_utc", &self.mission.entry_utc)
     }
 
     /// Launch epoch, TDB seconds past J2000.
     ///
     /// # Errors
-    /// The epoch does not parse.
-    pub fn launch_tdb_s(&self) -> Result<f64, String> {
-        utc_key("mission.launch_utc", &self.mission.launch_utc)
+    /// [`EpochError`]: the epoch does not parse.
+    pub fn launch_tdb_s(&self) -> Result<f64, EpochError> {
+        utc_tdb_s("mission.launch_utc", &self.mission.launch_utc)
     }
 
     /// The link parameters of the lander → `receiver` link.
@@ -667,15 +700,9 @@ impl LinkScenario {
     }
 }
 
-fn utc_key(key: &str, value: &str) -> Result<f64, String> {
-    parse_utc(value)
-        .map(tdb_seconds_j2000)
-        .map_err(|e| format!("{key}: {e}"))
-}
-
 fn pattern_key(out: &mut Vec<Invalid>, key: &str, value: &str) {
     if let Err(e) = load_pattern(value) {
-        out.push(Invalid::new(key, e));
+        out.push(Invalid::new(key, e.to_string()));
     }
 }
 
@@ -712,8 +739,8 @@ impl Validate for LinkScenario {
             ("mission.entry_utc", &m.entry_utc),
             ("mission.launch_utc", &m.launch_utc),
         ] {
-            if let Err(e) = utc_key(k, v) {
-                out.push(Invalid::new(k, e));
+            if let Err(e) = utc_tdb_s(k, v) {
+                out.push(Invalid::new(k, format!("{k}: {}", e.source)));
             }
         }
         check(
@@ -760,8 +787,7 @@ impl Validate for LinkScenario {
             "finite and >= timeline.start_s",
         );
         if let Err(e) = self.edl.validate() {
-            let field = e.split([' ', '=']).next().unwrap_or("").to_string();
-            out.push(Invalid::new(format!("edl.{field}"), e));
+            out.push(Invalid::new(format!("edl.{}", e.field()), e.to_string()));
         }
         let t = &self.transmitter;
         check(
@@ -803,6 +829,20 @@ impl Validate for LinkScenario {
             "finite and >= 0 dB",
         );
         let mut names = std::collections::BTreeSet::new();
+        if marsnet_dynamics::mars::set(&self.orbiter_gravity).is_none() {
+            let known: Vec<_> = marsnet_dynamics::mars::SETS
+                .iter()
+                .map(|s| s.name)
+                .collect();
+            out.push(Invalid::new(
+                "orbiter_gravity",
+                format!(
+                    "unknown Mars constants set `{}`; known: {}",
+                    self.orbiter_gravity,
+                    known.join(", ")
+                ),
+            ));
+        }
         for (i, o) in self.orbiters.iter().enumerate() {
             let k = format!("orbiter[{i}]");
             check(
@@ -914,8 +954,11 @@ impl Validate for LinkScenario {
         }
         let d = &self.dte;
         for (i, c) in d.cases.iter().enumerate() {
-            if let Err(e) = utc_key("entry_utc", &c.entry_utc) {
-                out.push(Invalid::new(format!("dte.cases[{i}].entry_utc"), e));
+            if let Err(e) = utc_tdb_s("entry_utc", &c.entry_utc) {
+                out.push(Invalid::new(
+                    format!("dte.cases[{i}].entry_utc"),
+                    format!("entry_utc: {}", e.source),
+                ));
             }
         }
         check(
@@ -1083,24 +1126,12 @@ impl Validate for LinkScenario {
         ] {
             check(&mut out, k, v, (0.0..0.5).contains(&v), "in [0, 0.5)");
         }
-        if mc.atmosphere == AtmosphereDispersion::Ensemble {
-            if mc.ensembles.is_empty() {
-                out.push(Invalid::new(
-                    "mc.ensembles",
-                    "must name at least one ensemble",
-                ));
-            }
-            for (i, e) in mc.ensembles.iter().enumerate() {
-                if let Err(err) = marsnet_atmosphere::PerturbationEnsemble::embedded(e) {
-                    out.push(Invalid::new(format!("mc.ensembles[{i}]"), err.to_string()));
-                }
-            }
-        }
-        if mc.atmosphere == AtmosphereDispersion::Kl
-            && let Err(err) = marsnet_atmosphere::KlModel::embedded(&mc.kl_model)
-        {
-            out.push(Invalid::new("mc.kl_model", err.to_string()));
-        }
+        marsnet_atmosphere::dispersion::validate_into(
+            &mut out,
+            mc.atmosphere,
+            &mc.ensembles,
+            &mc.kl_model,
+        );
         out
     }
 
@@ -1145,7 +1176,7 @@ mod tests {
             load_pattern(&format!("builtin:{n}")).unwrap();
         }
         let e = load_pattern("builtin:nope").unwrap_err();
-        assert!(e.contains("wpa-insight-standin"), "{e}");
+        assert!(e.to_string().contains("wpa-insight-standin"), "{e}");
     }
 
     /// Bad values name their keys.

@@ -25,7 +25,7 @@ use crate::{foxglove_log, plots, report, tables};
 /// an analysis failure.
 fn design_error(context: &str, e: DesignError) -> StudyError {
     match e {
-        DesignError::Scenario(_) => StudyError::input(context, e),
+        DesignError::Epoch(_) | DesignError::UnknownAsset { .. } => StudyError::input(context, e),
         e => StudyError::analysis(context, e),
     }
 }

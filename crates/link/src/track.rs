@@ -102,17 +102,7 @@ impl LanderTrack {
 
     /// Position on the EDL samples (linear), body-fixed, m; `t_s` within [0, touchdown].
     fn position_fixed_edl(&self, t_s: f64) -> Vector3<f64> {
-        let s = &self.edl.samples;
-        let i = s
-            .partition_point(|x| x.t_s <= t_s)
-            .saturating_sub(1)
-            .min(s.len().saturating_sub(2));
-        let (a, b) = (&s[i], &s[(i + 1).min(s.len() - 1)]);
-        let f = if b.t_s > a.t_s {
-            ((t_s - a.t_s) / (b.t_s - a.t_s)).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
+        let (a, b, f) = self.edl.bracket(t_s);
         a.r_fixed_m + (b.r_fixed_m - a.r_fixed_m) * f
     }
 

@@ -84,12 +84,12 @@ pub enum EarthError {
         tdb_s: f64,
     },
     /// A position or direction is not usable (zero or not finite).
-    #[error("degenerate vector for {what}: {details}")]
+    #[error("degenerate vector for {what}: {vector:?} (zero or not finite)")]
     DegenerateVector {
         /// Which input.
         what: &'static str,
-        /// What is wrong with it.
-        details: String,
+        /// Its components (m for positions; as given for directions).
+        vector: [f64; 3],
     },
 }
 
@@ -140,7 +140,7 @@ pub fn itrf_to_geodetic(r_itrf_m: &Vector3<f64>) -> Result<Geodetic, EarthError>
     if !r_itrf_m.iter().all(|c| c.is_finite()) || r_itrf_m.norm() == 0.0 {
         return Err(EarthError::DegenerateVector {
             what: "terrestrial position",
-            details: format!("{:?}", r_itrf_m.as_slice()),
+            vector: (*r_itrf_m).into(),
         });
     }
     let (x, y, z) = (r_itrf_m.x, r_itrf_m.y, r_itrf_m.z);
@@ -324,7 +324,7 @@ pub fn topocentric_az_el(
     if !range.is_finite() || range == 0.0 {
         return Err(EarthError::DegenerateVector {
             what: "station-to-target vector",
-            details: format!("range {range} m"),
+            vector: rel.into(),
         });
     }
     let u = rel / range;
@@ -364,7 +364,7 @@ pub fn sub_point_of_direction(
     if !norm.is_finite() || norm == 0.0 {
         return Err(EarthError::DegenerateVector {
             what: "direction",
-            details: format!("{:?}", direction_icrf.as_slice()),
+            vector: (*direction_icrf).into(),
         });
     }
     let u = itrf_to_icrf(tdb_s)?.transpose() * (direction_icrf / norm);

@@ -45,11 +45,16 @@
 //!   (cone, clock) pair of the grid exactly once, in any row order. The grid axes are the
 //!   distinct cone and clock values found.
 //!
-//! Lines whose first non-blank character is `#` are comments; blank lines are ignored. Every
-//! error names the source, the 1-based line number where there is one, and the problem (see
-//! [`PatternError`]). The stand-in patterns shipped in `configs/antennas/` use these formats.
+//! Lines whose first non-blank character is `#` are comments; blank lines are ignored. The text
+//! is split and its numbers parsed by the shared located-error reader
+//! [`marsnet_scenario::table`] (header, field counts, numbers); the pattern's own checks (angle
+//! ranges, order, grid completeness) follow. Every error names the source, the 1-based line
+//! number where there is one, and the problem (see [`PatternError`]). The stand-in patterns
+//! shipped in `configs/antennas/` use these formats.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
+
+use marsnet_scenario::table::{Columns, TableError, TableLayout, TextTable, read_text};
 
 /// Header of the axisymmetric CSV format.
 pub const CSV_HEADER_AXISYMMETRIC: &str = "cone_deg,gain_dbic";
@@ -60,6 +65,15 @@ pub const CSV_HEADER_LONG: &str = "cone_deg,clock_deg,gain_dbic";
 /// Description of the accepted headers, used in error messages.
 const CSV_HEADER_EXPECTED: &str =
     "`cone_deg,gain_dbic` (axisymmetric) or `cone_deg,clock_deg,gain_dbic` (long format)";
+
+/// The layout of a pattern file for the shared table reader.
+const LAYOUT: TableLayout = TableLayout::csv("CSV", CSV_HEADER_EXPECTED);
+
+/// Columns of the axisymmetric format (as [`CSV_HEADER_AXISYMMETRIC`]).
+const AXISYMMETRIC_COLUMNS: [&str; 2] = ["cone_deg", "gain_dbic"];
+
+/// Columns of the long format (as [`CSV_HEADER_LONG`]).
+const LONG_COLUMNS: [&str; 3] = ["cone_deg", "clock_deg", "gain_dbic"];
 
 /// Origin used in errors from [`GainPattern::new`] and [`GainPattern::axisymmetric`].
 const IN_MEMORY: &str = "in-memory pattern";
@@ -86,7 +100,8 @@ impl std::fmt::Display for Axis {
 ///
 /// Every variant renders as one sentence naming the origin (file path, the `source` passed to
 /// [`GainPattern::from_csv`], or `in-memory pattern`), the location (`line N` in files,
-/// `index N` / `gains[i][j]` in memory) and the offending value.
+/// `index N` / `gains[i][j]` in memory) and the offending value; [`PatternError::Table`] names
+/// the origin and leaves the line and the problem to its [`TableError`] source.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum PatternError {
@@ -209,28 +224,6 @@ pub enum PatternError {
         value_dbic: f64,
     },
 
-    /// The text has no header line.
-    #[error("{origin}: no header line found; expected {expected}")]
-    MissingHeader {
-        /// Where the pattern came from.
-        origin: String,
-        /// The accepted headers.
-        expected: &'static str,
-    },
-
-    /// The header line is not one of the accepted ones.
-    #[error("{origin}, line {line}: CSV header must be {expected}, found `{found}`")]
-    CsvHeader {
-        /// Where the pattern came from.
-        origin: String,
-        /// 1-based line number.
-        line: usize,
-        /// The header found.
-        found: String,
-        /// The accepted headers.
-        expected: &'static str,
-    },
-
     /// There are no data rows after the header.
     #[error("{origin}: no data rows after the header (line {header_line})")]
     NoData {
@@ -238,32 +231,6 @@ pub enum PatternError {
         origin: String,
         /// 1-based line number of the header.
         header_line: usize,
-    },
-
-    /// A data row has the wrong number of fields.
-    #[error("{origin}, line {line}: expected {expected} fields (as in the header), found {found}")]
-    FieldCount {
-        /// Where the pattern came from.
-        origin: String,
-        /// 1-based line number.
-        line: usize,
-        /// Number of header fields.
-        expected: usize,
-        /// Number of fields found.
-        found: usize,
-    },
-
-    /// A field is not a number.
-    #[error("{origin}, line {line}, column `{column}`: cannot parse `{token}` as a number")]
-    Parse {
-        /// Where the pattern came from.
-        origin: String,
-        /// 1-based line number.
-        line: usize,
-        /// Column name from the header.
-        column: &'static str,
-        /// The offending token.
-        token: String,
     },
 
     /// A (cone, clock) pair appears twice in a long-format file.
@@ -303,15 +270,11 @@ pub enum PatternError {
         total: usize,
     },
 
-    /// Reading a pattern file failed.
-    #[error("cannot read antenna pattern `{}`", path.display())]
-    Io {
-        /// The file that could not be read.
-        path: PathBuf,
-        /// The underlying I/O error.
-        #[source]
-        source: std::io::Error,
-    },
+    /// The file could not be read, or its text does not have the CSV layout (header, field
+    /// counts, numbers). The cause is the located reader error, which names the file, the line,
+    /// the column and what is allowed.
+    #[error("cannot load antenna pattern `{}`", .0.origin())]
+    Table(#[from] TableError),
 }
 
 /// Antenna gain `G(cone, clock)` in dBic on a regular (cone × clock) grid, interpolated
@@ -408,33 +371,15 @@ impl GainPattern {
     /// Parses a pattern CSV (either format, see the [module docs](self)); `source` names the
     /// text in errors (usually the file path).
     pub fn from_csv(text: &str, source: &str) -> Result<Self, PatternError> {
-        let mut lines = content_lines(text);
-        let Some((header_line, header)) = lines.next() else {
-            return Err(PatternError::MissingHeader {
-                origin: source.to_owned(),
-                expected: CSV_HEADER_EXPECTED,
-            });
-        };
-        let names: Vec<&str> = header.split(',').map(str::trim).collect();
-        let long = if names == ["cone_deg", "gain_dbic"] {
-            false
-        } else if names == ["cone_deg", "clock_deg", "gain_dbic"] {
-            true
-        } else {
-            return Err(PatternError::CsvHeader {
-                origin: source.to_owned(),
-                line: header_line,
-                found: header.to_owned(),
-                expected: CSV_HEADER_EXPECTED,
-            });
-        };
-        let rows = parse_rows(lines, source, long)?;
-        if rows.is_empty() {
+        let table = TextTable::parse(text, source, LAYOUT)?;
+        let long = table.expect_one_of(&[&AXISYMMETRIC_COLUMNS, &LONG_COLUMNS])? == 1;
+        if table.row_count() == 0 {
             return Err(PatternError::NoData {
                 origin: source.to_owned(),
-                header_line,
+                header_line: table.header_line(),
             });
         }
+        let rows = checked_rows(table.all_numbers()?, source, long)?;
         if long {
             from_long_rows(&rows, source)
         } else {
@@ -445,10 +390,7 @@ impl GainPattern {
     /// Reads a pattern CSV file (see [`GainPattern::from_csv`]); errors name the path.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, PatternError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| PatternError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = read_text(path)?;
         Self::from_csv(&text, &path.display().to_string())
     }
 
@@ -593,15 +535,6 @@ fn check_axis(origin: &str, axis: Axis, v: &[f64], needed: usize) -> Result<(), 
     Ok(())
 }
 
-/// Non-comment, non-blank lines with 1-based line numbers (a leading BOM is skipped).
-fn content_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    text.lines().enumerate().filter_map(|(i, l)| {
-        let t = l.trim();
-        (!t.is_empty() && !t.starts_with('#')).then_some((i + 1, t))
-    })
-}
-
 /// One parsed data row (`clock_deg` is 0 in the axisymmetric format).
 struct Row {
     line: usize,
@@ -610,43 +543,21 @@ struct Row {
     gain_dbic: f64,
 }
 
-/// Parses and range-checks the data rows: field count, numbers, finite values, cone within
-/// `[0, 180]`, clock within `[0, 360)`.
-fn parse_rows<'a>(
-    lines: impl Iterator<Item = (usize, &'a str)>,
+/// Range-checks the data rows read by the table reader (`columns` in the header order of the
+/// format): finite values, cone within `[0, 180]`, clock within `[0, 360)`.
+fn checked_rows(
+    Columns { lines, values }: Columns,
     origin: &str,
     long: bool,
 ) -> Result<Vec<Row>, PatternError> {
-    let columns: &[&'static str] = if long {
-        &["cone_deg", "clock_deg", "gain_dbic"]
-    } else {
-        &["cone_deg", "gain_dbic"]
-    };
-    let mut rows = Vec::new();
-    for (line, content) in lines {
-        let tokens: Vec<&str> = content.split(',').map(str::trim).collect();
-        if tokens.len() != columns.len() {
-            return Err(PatternError::FieldCount {
-                origin: origin.to_owned(),
-                line,
-                expected: columns.len(),
-                found: tokens.len(),
-            });
-        }
-        let mut values = [0.0; 3];
-        for ((value, token), column) in values.iter_mut().zip(&tokens).zip(columns) {
-            // + 0.0 turns -0 into +0.
-            *value = token.parse::<f64>().map_err(|_| PatternError::Parse {
-                origin: origin.to_owned(),
-                line,
-                column,
-                token: (*token).to_owned(),
-            })? + 0.0;
-        }
+    let mut rows = Vec::with_capacity(lines.len());
+    for (i, line) in lines.into_iter().enumerate() {
+        // + 0.0 turns -0 into +0.
+        let value = |k: usize| values[k][i] + 0.0;
         let (cone, clock, gain) = if long {
-            (values[0], values[1], values[2])
+            (value(0), value(1), value(2))
         } else {
-            (values[0], 0.0, values[1])
+            (value(0), 0.0, value(1))
         };
         let location = || format!("line {line}");
         for (axis, v) in [(Axis::Cone, cone), (Axis::Clock, clock)] {
@@ -787,12 +698,19 @@ mod tests {
         );
     }
 
+    /// The error and its causes, `: `-joined, as the binary prints them.
     fn err_text(r: Result<GainPattern, PatternError>) -> String {
         match r {
             Ok(p) => panic!("expected an error, got a pattern {p:?}"),
             Err(e) => {
-                println!("error: {e}");
-                e.to_string()
+                let mut msg = e.to_string();
+                let mut cause = std::error::Error::source(&e);
+                while let Some(c) = cause {
+                    msg = format!("{msg}: {c}");
+                    cause = c.source();
+                }
+                println!("error: {msg}");
+                msg
             }
         }
     }
@@ -1075,7 +993,13 @@ mod tests {
     fn from_file_names_the_missing_path() {
         let path = "/nonexistent/marsnet/antenna.csv";
         let msg = err_text(GainPattern::from_file(path));
-        assert_mentions(&msg, &[path, "cannot read antenna pattern"]);
+        assert_mentions(
+            &msg,
+            &[
+                &format!("cannot load antenna pattern `{path}`"),
+                &format!("cannot read `{path}`"),
+            ],
+        );
     }
 
     // ---- The stand-in patterns shipped in configs/antennas/ ----

@@ -29,7 +29,10 @@ use std::path::PathBuf;
 
 use marsnet_dynamics::ephemeris::{Ephemeris, SpkEphemeris, Vsop87Ephemeris};
 use marsnet_dynamics::time::{jd_tdb_from_tdb_seconds, parse_utc, tdb_seconds_j2000};
-use marsnet_linkbudget::assets::station::{EarthStation, MarsSite, sub_mars_point};
+use marsnet_linkbudget::assets::station::{
+    EarthStation, LookAngles, MarsLook, MarsSite, SubPoint, sub_mars_point,
+};
+use marsnet_scenario::table::{Columns, TableLayout, TextTable};
 
 /// The acceptance tolerance on every angle, degrees.
 const ANGLE_TOL_DEG: f64 = 0.05;
@@ -39,49 +42,49 @@ const LIGHT_TIME_TOL_S: f64 = 1e-3;
 
 const ENV: &str = "MARSNET_DE421_BSP";
 
-struct Row {
-    utc: String,
-    tdb_jd: f64,
-    v: Vec<f64>,
+/// The reference table: the `utc` column as text, every other column as numbers.
+struct Reference {
+    utc: Vec<String>,
+    names: Vec<String>,
+    values: Vec<Vec<f64>>,
 }
 
-/// Column indices after `utc` (the values of `Row::v`).
-const TDB_JD: usize = 0;
-const GB_EL: usize = 1;
-const GB_AZ: usize = 2;
-const GB_TAU: usize = 3;
-const EF_EL: usize = 4;
-const EF_AZ: usize = 5;
-const SUB_LAT: usize = 6;
-const SUB_LON: usize = 7;
-const GEO_TAU: usize = 8;
-const IN_EL: usize = 9;
-const IN_EL_RADIAL: usize = 10;
-const IN_AZ: usize = 11;
-const IN_TAU: usize = 12;
+impl Reference {
+    /// The value of `column` at row `row`.
+    fn at(&self, column: &str, row: usize) -> f64 {
+        let k = self.names.iter().position(|n| n == column);
+        self.values[k.unwrap_or_else(|| panic!("no column `{column}`"))][row]
+    }
+}
 
-fn reference() -> Vec<Row> {
+fn reference() -> Reference {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/dte_reference.csv");
     let text = std::fs::read_to_string(path).expect("read tests/data/dte_reference.csv");
-    let mut lines = text.lines().filter(|l| !l.starts_with('#'));
-    let header = lines.next().expect("header line");
-    assert!(header.starts_with("utc,tdb_jd,gb_mars_el_deg"), "{header}");
-    let rows: Vec<Row> = lines
-        .filter(|l| !l.trim().is_empty())
-        .map(|l| {
-            let mut f = l.split(',');
-            let utc = f.next().expect("utc").to_owned();
-            let v: Vec<f64> = f.map(|x| x.parse().expect("number")).collect();
-            assert_eq!(v.len(), 13, "{l}");
-            Row {
-                utc,
-                tdb_jd: v[TDB_JD],
-                v,
-            }
+    let layout = TableLayout::csv("CSV", "`utc,tdb_jd,gb_mars_el_deg,…`");
+    let table = TextTable::parse(&text, path, layout).unwrap_or_else(|e| panic!("{e}"));
+    let names: Vec<String> = table.columns().iter().map(|n| (*n).to_owned()).collect();
+    assert_eq!(names.len(), 14, "{names:?}");
+    assert_eq!(names[..3], ["utc", "tdb_jd", "gb_mars_el_deg"], "{names:?}");
+    let numeric: Vec<&str> = names[1..].iter().map(String::as_str).collect();
+    let Columns { lines, values } = table.numbers(&numeric).unwrap_or_else(|e| panic!("{e}"));
+    let all: Vec<&str> = text.lines().collect();
+    let utc = lines
+        .iter()
+        .map(|&l| {
+            all[l - 1]
+                .split(',')
+                .next()
+                .unwrap_or_default()
+                .trim()
+                .to_owned()
         })
-        .collect();
-    assert_eq!(rows.len(), 66);
-    rows
+        .collect::<Vec<_>>();
+    assert_eq!(utc.len(), 66);
+    Reference {
+        utc,
+        names: names[1..].to_vec(),
+        values,
+    }
 }
 
 /// Signed difference of two angles in degrees, wrapped to (−180, 180].
@@ -90,11 +93,124 @@ fn dangle(got: f64, expected: f64) -> f64 {
     if d > 180.0 { d - 360.0 } else { d }
 }
 
-/// Worst difference of one quantity, with where it happened.
-struct Worst {
+/// The geometry under test at one epoch.
+struct Got {
+    green_bank: LookAngles,
+    effelsberg: LookAngles,
+    sub_mars: SubPoint,
+    insight: MarsLook,
+}
+
+/// How a quantity is compared with its reference.
+enum Compare {
+    /// `got − expected`.
+    Difference,
+    /// The angle difference wrapped to (−180°, 180°], times the cosine of the reference
+    /// column named (an on-sky angle).
+    OnSky(&'static str),
+}
+
+/// One compared quantity.
+struct Quantity {
     name: &'static str,
     unit: &'static str,
     tol: f64,
+    /// The reference column.
+    column: &'static str,
+    compare: Compare,
+    got: fn(&Got) -> f64,
+}
+
+const fn angle(
+    name: &'static str,
+    column: &'static str,
+    compare: Compare,
+    got: fn(&Got) -> f64,
+) -> Quantity {
+    Quantity {
+        name,
+        unit: "deg",
+        tol: ANGLE_TOL_DEG,
+        column,
+        compare,
+        got,
+    }
+}
+
+const fn light_time(name: &'static str, column: &'static str, got: fn(&Got) -> f64) -> Quantity {
+    Quantity {
+        name,
+        unit: "s",
+        tol: LIGHT_TIME_TOL_S,
+        column,
+        compare: Compare::Difference,
+        got,
+    }
+}
+
+const QUANTITIES: [Quantity; 12] = {
+    use Compare::{Difference as D, OnSky};
+    [
+        angle("Green Bank Mars elevation", "gb_mars_el_deg", D, |g| {
+            g.green_bank.elevation_deg
+        }),
+        angle(
+            "Green Bank Mars azimuth x cos el",
+            "gb_mars_az_deg",
+            OnSky("gb_mars_el_deg"),
+            |g| g.green_bank.azimuth_deg,
+        ),
+        angle("Effelsberg Mars elevation", "ef_mars_el_deg", D, |g| {
+            g.effelsberg.elevation_deg
+        }),
+        angle(
+            "Effelsberg Mars azimuth x cos el",
+            "ef_mars_az_deg",
+            OnSky("ef_mars_el_deg"),
+            |g| g.effelsberg.azimuth_deg,
+        ),
+        angle("sub-Mars geodetic latitude", "submars_lat_deg", D, |g| {
+            g.sub_mars.lat_deg
+        }),
+        angle(
+            "sub-Mars longitude x cos lat",
+            "submars_lon_deg",
+            OnSky("submars_lat_deg"),
+            |g| g.sub_mars.lon_deg,
+        ),
+        angle(
+            "InSight Earth elevation (normal)",
+            "insight_earth_el_deg",
+            D,
+            |g| g.insight.elevation_deg,
+        ),
+        angle(
+            "InSight Earth elevation (radial)",
+            "insight_earth_el_radial_deg",
+            D,
+            |g| g.insight.elevation_radial_deg,
+        ),
+        angle(
+            "InSight Earth azimuth x cos el",
+            "insight_earth_az_deg",
+            OnSky("insight_earth_el_deg"),
+            |g| g.insight.azimuth_deg,
+        ),
+        light_time("light time Mars -> Green Bank", "gb_light_time_s", |g| {
+            g.green_bank.light_time_s
+        }),
+        light_time("light time Mars -> geocentre", "geo_light_time_s", |g| {
+            g.sub_mars.light_time_s
+        }),
+        light_time("light time Earth -> InSight", "insight_light_time_s", |g| {
+            g.insight.light_time_s
+        }),
+    ]
+};
+
+/// Worst difference of one quantity, with where it happened.
+struct Worst {
+    quantity: &'static Quantity,
     diff: f64,
     expected: f64,
     got: f64,
@@ -102,11 +218,9 @@ struct Worst {
 }
 
 impl Worst {
-    fn new(name: &'static str, unit: &'static str, tol: f64) -> Self {
+    fn new(quantity: &'static Quantity) -> Self {
         Self {
-            name,
-            unit,
-            tol,
+            quantity,
             diff: 0.0,
             expected: f64::NAN,
             got: f64::NAN,
@@ -116,7 +230,11 @@ impl Worst {
 
     /// Records `diff` (already scaled, e.g. azimuth × cos el) for `expected` vs `got`.
     fn add(&mut self, diff: f64, expected: f64, got: f64, utc: &str) {
-        assert!(diff.is_finite(), "{}: non-finite at {utc}", self.name);
+        assert!(
+            diff.is_finite(),
+            "{}: non-finite at {utc}",
+            self.quantity.name
+        );
         if diff.abs() >= self.diff.abs() {
             self.diff = diff;
             self.expected = expected;
@@ -127,81 +245,56 @@ impl Worst {
 }
 
 fn check(eph: &dyn Ephemeris, label: &str) {
-    let rows = reference();
+    let r = reference();
     let gb = EarthStation::green_bank();
     let ef = EarthStation::effelsberg();
     let insight = MarsSite::insight();
-    let a = ANGLE_TOL_DEG;
-    let mut w = [
-        Worst::new("Green Bank Mars elevation", "deg", a),
-        Worst::new("Green Bank Mars azimuth x cos el", "deg", a),
-        Worst::new("Effelsberg Mars elevation", "deg", a),
-        Worst::new("Effelsberg Mars azimuth x cos el", "deg", a),
-        Worst::new("sub-Mars geodetic latitude", "deg", a),
-        Worst::new("sub-Mars longitude x cos lat", "deg", a),
-        Worst::new("InSight Earth elevation (normal)", "deg", a),
-        Worst::new("InSight Earth elevation (radial)", "deg", a),
-        Worst::new("InSight Earth azimuth x cos el", "deg", a),
-        Worst::new("light time Mars -> Green Bank", "s", LIGHT_TIME_TOL_S),
-        Worst::new("light time Mars -> geocentre", "s", LIGHT_TIME_TOL_S),
-        Worst::new("light time Earth -> InSight", "s", LIGHT_TIME_TOL_S),
-    ];
+    let mut worst = QUANTITIES.each_ref().map(Worst::new);
     let mut worst_tdb_s = 0.0_f64;
-    for r in &rows {
-        let t = tdb_seconds_j2000(parse_utc(&r.utc).expect("utc"));
-        let dt = (jd_tdb_from_tdb_seconds(t) - r.tdb_jd) * 86_400.0;
+    for (i, utc) in r.utc.iter().enumerate() {
+        let t = tdb_seconds_j2000(parse_utc(utc).expect("utc"));
+        let dt = (jd_tdb_from_tdb_seconds(t) - r.at("tdb_jd", i)) * 86_400.0;
         worst_tdb_s = worst_tdb_s.max(dt.abs());
-        let v = &r.v;
-        let u = r.utc.as_str();
-
-        let g = gb.mars_look(eph, t).expect("Green Bank geometry");
-        w[0].add(g.elevation_deg - v[GB_EL], v[GB_EL], g.elevation_deg, u);
-        let cos_el = v[GB_EL].to_radians().cos();
-        let daz = dangle(g.azimuth_deg, v[GB_AZ]) * cos_el;
-        w[1].add(daz, v[GB_AZ], g.azimuth_deg, u);
-        w[9].add(g.light_time_s - v[GB_TAU], v[GB_TAU], g.light_time_s, u);
-
-        let e = ef.mars_look(eph, t).expect("Effelsberg geometry");
-        w[2].add(e.elevation_deg - v[EF_EL], v[EF_EL], e.elevation_deg, u);
-        let cos_el = v[EF_EL].to_radians().cos();
-        let daz = dangle(e.azimuth_deg, v[EF_AZ]) * cos_el;
-        w[3].add(daz, v[EF_AZ], e.azimuth_deg, u);
-
-        let s = sub_mars_point(eph, t).expect("sub-Mars point");
-        w[4].add(s.lat_deg - v[SUB_LAT], v[SUB_LAT], s.lat_deg, u);
-        let dlon = dangle(s.lon_deg, v[SUB_LON]) * v[SUB_LAT].to_radians().cos();
-        w[5].add(dlon, v[SUB_LON], s.lon_deg, u);
-        w[10].add(s.light_time_s - v[GEO_TAU], v[GEO_TAU], s.light_time_s, u);
-
-        let m = insight.earth_look(eph, t).expect("InSight geometry");
-        w[6].add(m.elevation_deg - v[IN_EL], v[IN_EL], m.elevation_deg, u);
-        let d = m.elevation_radial_deg - v[IN_EL_RADIAL];
-        w[7].add(d, v[IN_EL_RADIAL], m.elevation_radial_deg, u);
-        let cos_el = v[IN_EL].to_radians().cos();
-        let daz = dangle(m.azimuth_deg, v[IN_AZ]) * cos_el;
-        w[8].add(daz, v[IN_AZ], m.azimuth_deg, u);
-        w[11].add(m.light_time_s - v[IN_TAU], v[IN_TAU], m.light_time_s, u);
+        let got = Got {
+            green_bank: gb.mars_look(eph, t).expect("Green Bank geometry"),
+            effelsberg: ef.mars_look(eph, t).expect("Effelsberg geometry"),
+            sub_mars: sub_mars_point(eph, t).expect("sub-Mars point"),
+            insight: insight.earth_look(eph, t).expect("InSight geometry"),
+        };
+        for w in &mut worst {
+            let q = w.quantity;
+            let (expected, value) = (r.at(q.column, i), (q.got)(&got));
+            let diff = match q.compare {
+                Compare::Difference => value - expected,
+                Compare::OnSky(cos_of) => {
+                    dangle(value, expected) * r.at(cos_of, i).to_radians().cos()
+                }
+            };
+            w.add(diff, expected, value, utc);
+        }
     }
     println!(
         "[{label}] {} epochs; TDB (hifitime) vs skyfield TDB: worst {:.1e} s",
-        rows.len(),
+        r.utc.len(),
         worst_tdb_s
     );
-    for x in &w {
+    for x in &worst {
+        let q = x.quantity;
         println!(
             "[{label}] {:<34} worst {:+.6} {} (tol {}) at {}: expected {:.6}, got {:.6}",
-            x.name, x.diff, x.unit, x.tol, x.utc, x.expected, x.got
+            q.name, x.diff, q.unit, q.tol, x.utc, x.expected, x.got
         );
     }
     assert!(worst_tdb_s < 1e-3, "TDB disagrees by {worst_tdb_s} s");
-    for x in &w {
+    for x in &worst {
+        let q = x.quantity;
         assert!(
-            x.diff.abs() <= x.tol,
+            x.diff.abs() <= q.tol,
             "[{label}] {}: {:+.6} {} exceeds {} at {} (expected {}, got {})",
-            x.name,
+            q.name,
             x.diff,
-            x.unit,
-            x.tol,
+            q.unit,
+            q.tol,
             x.utc,
             x.expected,
             x.got

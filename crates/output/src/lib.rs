@@ -10,6 +10,11 @@
 //! * [`plot`] — figures as SVG and PNG.
 //! * [`scene`] — Foxglove message building blocks (scene entities, timestamps, `/log`).
 
+// The plot tests share their figure data with the examples, written against this crate's
+// public paths (`marsnet_output::plot::…`).
+#[cfg(test)]
+extern crate self as marsnet_output;
+
 pub mod csv;
 pub mod dir;
 pub mod mcap_log;

@@ -50,6 +50,18 @@ pub fn metadata(pairs: &[(&str, String)]) -> Vec<KeyValuePair> {
         .collect()
 }
 
+/// An empty scene entity at t = 0 in `frame`, locked to it, with `meta`.
+fn entity(frame: &str, id: impl Into<String>, meta: Vec<KeyValuePair>) -> SceneEntity {
+    SceneEntity {
+        timestamp: timestamp(0),
+        frame_id: frame.into(),
+        id: id.into(),
+        frame_locked: true,
+        metadata: meta,
+        ..Default::default()
+    }
+}
+
 /// A scene entity at t = 0 in `frame`, locked to it, holding one polyline (2 px,
 /// scale-invariant) through `points`.
 pub fn line_strip_entity(
@@ -60,11 +72,6 @@ pub fn line_strip_entity(
     meta: Vec<KeyValuePair>,
 ) -> SceneEntity {
     SceneEntity {
-        timestamp: timestamp(0),
-        frame_id: frame.into(),
-        id: id.into(),
-        frame_locked: true,
-        metadata: meta,
         lines: vec![LinePrimitive {
             r#type: 0, // LINE_STRIP
             pose: pose_at([0.0, 0.0, 0.0]),
@@ -81,7 +88,7 @@ pub fn line_strip_entity(
             color,
             ..Default::default()
         }],
-        ..Default::default()
+        ..entity(frame, id, meta)
     }
 }
 
@@ -95,11 +102,6 @@ pub fn sphere_entity(
     meta: Vec<KeyValuePair>,
 ) -> SceneEntity {
     SceneEntity {
-        timestamp: timestamp(0),
-        frame_id: frame.into(),
-        id: id.into(),
-        frame_locked: true,
-        metadata: meta,
         spheres: vec![SpherePrimitive {
             pose: pose_at(center),
             size: Some(Vector3 {
@@ -109,7 +111,7 @@ pub fn sphere_entity(
             }),
             color,
         }],
-        ..Default::default()
+        ..entity(frame, id, meta)
     }
 }
 

@@ -9,6 +9,9 @@ pub enum TargetError {
     /// The atmosphere could not be built.
     #[error("building the atmosphere model")]
     Atmosphere(#[from] AtmosphereError),
+    /// The density dispersion's ensembles or KL model could not be loaded.
+    #[error("loading the density dispersion")]
+    Dispersion(#[from] marsnet_atmosphere::DispersionError),
     /// A propagation failed.
     #[error("{what}")]
     Propagation {

@@ -226,6 +226,20 @@ pub fn write_sweep(
     Ok(())
 }
 
+/// The opening of a run's log at t = 0: the scene (Mars of `radius_m`, the trajectories and
+/// sites) and the `/log` line `text`.
+fn write_opening(
+    log: &mut McapLog,
+    radius_m: f64,
+    trajectories: &[Trajectory],
+    sites: &[(String, LatLon)],
+    text: String,
+) -> Result<(), LogError> {
+    write_scene(log, &scene(radius_m / 1000.0, trajectories, sites))?;
+    log.write("/log", 0, &log_message(0, true, text))?;
+    Ok(())
+}
+
 /// `target design`: the scene of the designed network and its landing sites.
 pub fn write_design(
     log: &mut McapLog,
@@ -234,21 +248,15 @@ pub fn write_design(
 ) -> Result<(), LogError> {
     let trajectories = network_trajectories(d, design)?;
     let sites = network_sites(design);
-    write_scene(
+    write_opening(
         log,
-        &scene(d.models().body.radius_m / 1000.0, &trajectories, &sites),
-    )?;
-    log.write(
-        "/log",
-        0,
-        &log_message(
-            0,
-            true,
-            format!(
-                "target design: {} pairs at {} m/s",
-                design.pairs.len(),
-                design.vj_m_s
-            ),
+        d.models().body.radius_m,
+        &trajectories,
+        &sites,
+        format!(
+            "target design: {} pairs at {} m/s",
+            design.pairs.len(),
+            design.vj_m_s
         ),
     )?;
     for p in design.pairs.iter().flat_map(|p| p.probes.iter()) {
@@ -278,21 +286,15 @@ pub fn write_mc(
         .iter()
         .map(|s| (s.probe.clone(), LatLon::from_deg(s.lat_deg, s.lon_deg)))
         .collect();
-    write_scene(
+    write_opening(
         log,
-        &scene(models.body.radius_m / 1000.0, &trajectories, &sites),
-    )?;
-    log.write(
-        "/log",
-        0,
-        &log_message(
-            0,
-            true,
-            format!(
-                "target mc: {} trials x {} probes",
-                records.len(),
-                probes.len()
-            ),
+        models.body.radius_m,
+        &trajectories,
+        &sites,
+        format!(
+            "target mc: {} trials x {} probes",
+            records.len(),
+            probes.len()
         ),
     )?;
     for r in records {

@@ -7,6 +7,7 @@ use marsnet_atmosphere::{
     AbovePolicy, Atmosphere, BelowPolicy, DensityTable, Exponential, RangePolicy, TableFormat,
 };
 use marsnet_dynamics::body::SECONDS_PER_DAY;
+use marsnet_dynamics::entry::EntryInterface;
 use marsnet_dynamics::trajectory::Tolerances;
 use marsnet_dynamics::{Body, PlanetRelative, Vehicle};
 use marsnet_scenario::{Invalid, Validate, check};
@@ -95,48 +96,45 @@ impl Default for AtmosphereConfig {
     }
 }
 
-/// Central entry state, planet-relative, at t = 0.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct EntryConfig {
-    /// Altitude above the reference sphere, m.
-    pub altitude_m: f64,
-    /// Latitude, deg.
-    pub lat_deg: f64,
-    /// East longitude, deg.
-    pub lon_deg: f64,
-    /// Planet-relative speed, m/s.
-    pub speed_m_s: f64,
-    /// Flight-path angle, deg.
-    pub fpa_deg: f64,
-    /// Heading from north toward east, deg.
-    pub heading_deg: f64,
-}
+/// Central entry state, planet-relative, at t = 0: the shared [`EntryInterface`] with this
+/// paper's defaults for the keys a scenario leaves out.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct EntryConfig(pub EntryInterface);
+
+/// The central entry a scenario's `[entry]` table starts from.
+const CENTRAL_ENTRY: EntryInterface = EntryInterface {
+    altitude_m: 125_000.0,
+    lat_deg: 7.5,
+    lon_deg: 151.0,
+    speed_m_s: 6000.0,
+    fpa_deg: -12.0,
+    heading_deg: 80.0,
+};
 
 impl Default for EntryConfig {
     fn default() -> Self {
-        Self {
-            altitude_m: 125_000.0,
-            lat_deg: 7.5,
-            lon_deg: 151.0,
-            speed_m_s: 6000.0,
-            fpa_deg: -12.0,
-            heading_deg: 80.0,
-        }
+        Self(CENTRAL_ENTRY)
+    }
+}
+
+impl<'de> Deserialize<'de> for EntryConfig {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        EntryInterface::deserialize_over(d, &CENTRAL_ENTRY).map(Self)
+    }
+}
+
+impl std::ops::Deref for EntryConfig {
+    type Target = EntryInterface;
+    fn deref(&self) -> &EntryInterface {
+        &self.0
     }
 }
 
 impl EntryConfig {
     /// The planet-relative state.
     pub fn state(&self) -> PlanetRelative {
-        PlanetRelative {
-            lat_rad: self.lat_deg.to_radians(),
-            lon_rad: self.lon_deg.to_radians(),
-            altitude_m: self.altitude_m,
-            speed_m_s: self.speed_m_s,
-            fpa_rad: self.fpa_deg.to_radians(),
-            heading_rad: self.heading_deg.to_radians(),
-        }
+        self.0.planet_relative()
     }
 }
 
@@ -423,17 +421,7 @@ impl DesignConfig {
     }
 }
 
-/// Atmosphere dispersion model of `target mc`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum AtmosphereDispersion {
-    /// One Mars-GRAM Monte Carlo profile per trial, drawn uniformly from the ensembles.
-    Ensemble,
-    /// A profile synthesised from the Karhunen–Loève model.
-    Kl,
-    /// The nominal atmosphere in every trial.
-    None,
-}
+pub use marsnet_atmosphere::dispersion::AtmosphereDispersion;
 
 /// `target mc` inputs (paper Section VI, Table 3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -953,36 +941,7 @@ impl McConfig {
             (0.0..1.0).contains(&m.vj_uniform_fraction),
             "finite, within [0, 1)",
         );
-        if m.atmosphere == AtmosphereDispersion::Ensemble {
-            if m.ensembles.is_empty() {
-                v.push(Invalid::new(
-                    "mc.ensembles",
-                    "needs at least one ensemble for atmosphere = \"ensemble\"",
-                ));
-            }
-            let known = marsnet_atmosphere::ensemble_names();
-            for (k, e) in m.ensembles.iter().enumerate() {
-                if !known.contains(&e.as_str()) {
-                    v.push(Invalid::new(
-                        format!("mc.ensembles[{k}]"),
-                        format!("unknown ensemble `{e}`; allowed: {}", known.join(", ")),
-                    ));
-                }
-            }
-        }
-        if m.atmosphere == AtmosphereDispersion::Kl {
-            let known = marsnet_atmosphere::kl_model_names();
-            if !known.contains(&m.kl_model.as_str()) {
-                v.push(Invalid::new(
-                    "mc.kl_model",
-                    format!(
-                        "unknown KL model `{}`; allowed: {}",
-                        m.kl_model,
-                        known.join(", ")
-                    ),
-                ));
-            }
-        }
+        marsnet_atmosphere::dispersion::validate_into(v, m.atmosphere, &m.ensembles, &m.kl_model);
         if m.atmosphere != AtmosphereDispersion::None && model != AtmosphereModel::Table {
             v.push(Invalid::new(
                 "mc.atmosphere",

@@ -252,6 +252,7 @@ impl GatesModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use marsnet_validation::{Check, Tolerance, verify};
     use nalgebra::SymmetricEigen;
 
     /// Raofi Table 2, proportional pointing ("total") band formula, written out.
@@ -285,19 +286,39 @@ mod tests {
             (20.0, 2.0, 1e-12),
             (30.0, 2.0, 1e-12),
         ];
+        let check = |case: String, truth, expected, got, tol| Check {
+            test: "paper_table2_pointing_band_values",
+            case,
+            truth,
+            unit: "%",
+            expected,
+            got,
+            tolerance: Tolerance::Abs(tol),
+            decimals: 6,
+        };
+        let mut checks = Vec::new();
         for (dv, expected, tol) in cases {
             let got = m.proportional_pointing_3sigma_percent(dv);
             println!("dV = {dv:>5} m/s: expected {expected:.6} %, got {got:.6} % (tol {tol:e})");
-            assert!(
-                (got - expected).abs() <= tol,
-                "dV {dv}: expected {expected}, got {got}"
-            );
+            checks.push(check(
+                format!("3σ proportional pointing at {dv} m/s"),
+                "Raofi Table 2 band formula",
+                expected,
+                got,
+                tol,
+            ));
         }
         // At 20 m/s the paper's formula gives 2.00033 %, the knot gives 2 %.
         let f20 = -8.0 / 15.0 * 20.0 + 12.667;
         let got = m.proportional_pointing_3sigma_percent(20.0);
         println!("dV = 20 m/s: paper formula {f20:.6} %, knot interpolation {got:.6} % (tol 1e-3)");
-        assert!((got - f20).abs() <= 1e-3);
+        checks.push(check(
+            "3σ proportional pointing at 20 m/s, the paper's formula".into(),
+            "Raofi Table 2 formula (12.667 rounded)",
+            f20,
+            got,
+            1e-3,
+        ));
         // Band interiors on a fine grid, 0.04 .. 40 m/s.
         let mut worst: f64 = 0.0;
         for i in 0..=4000 {
@@ -306,14 +327,22 @@ mod tests {
                 .max((m.proportional_pointing_3sigma_percent(dv) - paper_band_percent(dv)).abs());
         }
         println!("grid 0.04..40.04 m/s: worst |knots - band formula| = {worst:.2e} % (tol 1e-3)");
-        assert!(worst <= 1e-3);
+        checks.push(check(
+            "worst difference of the knots from the band formula, 0.04…40.04 m/s".into(),
+            "Raofi Table 2 band formula",
+            0.0,
+            worst,
+            1e-3,
+        ));
+        verify(&checks);
     }
 
     /// Sample statistics of the execution error of `dv`: 1e5 draws, draw `i` from
     /// `TrialStream::new(seed, i)`. Compared in the maneuver frame (x̂, ŷ, ẑ), where the
     /// model's components are independent, against `covariance()` rotated into that frame.
-    /// Returns the worst relative variance deviation.
-    fn check_sampling(model: &GatesModel, dv: Vector3<f64>, seed: u64) -> f64 {
+    /// Returns the worst relative variance deviation and the harness checks of the mean,
+    /// the variances and the correlations.
+    fn check_sampling(model: &GatesModel, dv: Vector3<f64>, seed: u64) -> (f64, Vec<Check>) {
         const N: u64 = 100_000;
         let nf = N as f64;
         let n_dv = dv.norm();
@@ -365,7 +394,25 @@ mod tests {
             "  mean: |mean(exec) - dV| = {dmean:.3e} m/s, expected <= 1 % |dV| = {:.3e}",
             0.01 * n_dv
         );
-        assert!(dmean <= 0.01 * n_dv);
+        let case = |what: String| format!("ΔV {n_dv:.1} m/s, {:?}: {what}", model.pointing);
+        let check = |case, unit, expected: f64, got, tolerance, scale: f64| Check {
+            test: "sampling_1e5_draws_mean_and_covariance_within_1_percent",
+            case,
+            truth: "the Gates model's covariance (1e5 draws)",
+            unit,
+            expected,
+            got,
+            tolerance,
+            decimals: significant_decimals(scale),
+        };
+        let mut checks = vec![check(
+            case("‖mean(executed) − ΔV‖".into()),
+            "m/s",
+            0.0,
+            dmean,
+            Tolerance::Abs(0.01 * n_dv),
+            0.01 * n_dv,
+        )];
         // (b) Sharper: each maneuver-frame component of the mean error within 4 standard
         // errors sigma_k / sqrt(N) (1 % of |dV| is 30..3000 SE here, so (a) alone is weak).
         for k in 0..3 {
@@ -386,6 +433,14 @@ mod tests {
             let expected = c_frame[(k, k)];
             let rel = cov[k][k] / expected - 1.0;
             worst = worst.max(rel.abs());
+            checks.push(check(
+                case(format!("var[{}]", ["x", "y", "z"][k])),
+                "m²/s²",
+                expected,
+                cov[k][k],
+                Tolerance::Rel(0.01),
+                expected,
+            ));
             println!(
                 "  var[{}]: expected {expected:.6e}, got {:.6e}, rel {:+.3} % ({:+.2} SE)",
                 ["x", "y", "z"][k],
@@ -402,14 +457,29 @@ mod tests {
                 ["x", "y", "z"][a],
                 ["x", "y", "z"][b]
             );
-            assert!(rho.abs() <= 0.01);
+            checks.push(check(
+                case(format!(
+                    "corr[{}{}]",
+                    ["x", "y", "z"][a],
+                    ["x", "y", "z"][b]
+                )),
+                "",
+                0.0,
+                rho,
+                Tolerance::Abs(0.01),
+                0.01,
+            ));
         }
         println!(
             "  worst variance deviation {:.3} % (expected <= 1 %)",
             100.0 * worst
         );
-        assert!(worst <= 0.01, "variance deviation {worst} > 1 %");
-        worst
+        (worst, checks)
+    }
+
+    /// Decimals that show four significant digits of a value of size `scale`.
+    fn significant_decimals(scale: f64) -> usize {
+        (3.0 - scale.abs().log10().floor()).max(0.0) as usize
     }
 
     #[test]
@@ -425,6 +495,7 @@ mod tests {
             Vector3::new(2.0, 1.0, 3.0).normalize() * 40.0,
         ];
         let mut worst: f64 = 0.0;
+        let mut checks = Vec::new();
         for pointing in [
             PointingInterpretation::TotalSplit,
             PointingInterpretation::PerAxis,
@@ -434,10 +505,13 @@ mod tests {
                 ..GatesModel::default()
             };
             for dv in dvs {
-                worst = worst.max(check_sampling(&model, dv, SEED));
+                let (w, c) = check_sampling(&model, dv, SEED);
+                worst = worst.max(w);
+                checks.extend(c);
             }
         }
         println!("all cases: worst variance deviation {:.3} %", 100.0 * worst);
+        verify(&checks);
     }
 
     #[test]

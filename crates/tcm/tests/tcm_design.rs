@@ -6,18 +6,15 @@
 //! * the Table 5 biased aimpoint's impact probability under the Table 4 ellipse within 3 % of
 //!   Table 5's spacecraft values (0.7994e-4, 0.8001e-4, 0.8005e-4).
 
-use marsnet_scenario::{Source, load};
+mod common;
+
+use common::scenario;
 use marsnet_tcm::design::{self, TcmDesign};
 use marsnet_tcm::nominal::Shooter;
 use marsnet_tcm::scenario::TcmScenario;
 use marsnet_tcm::selection;
+use marsnet_validation::{Check, Tolerance, verify};
 use nalgebra::Matrix3;
-
-fn scenario(name: &str) -> TcmScenario {
-    load::<TcmScenario>(&Source::embedded(name, "tcm").expect("embedded"), &[])
-        .expect("loads")
-        .scenario
-}
 
 fn designed(name: &str) -> (TcmScenario, TcmDesign, std::time::Duration) {
     let sc = scenario(name);
@@ -42,6 +39,7 @@ fn k_matrices_match_central_finite_differences_of_full_propagation_to_1e_4() {
     fine.rtol = 1e-13;
     fine.atol = 1e-9;
     let t_eval = d.nominal.t_eval_tdb_s;
+    let mut checks = Vec::new();
     for tcm in &d.tcms {
         // Step: ~20 km of B-plane motion.
         let kb = tcm.k.fixed_rows::<2>(0).norm();
@@ -85,8 +83,18 @@ fn k_matrices_match_central_finite_differences_of_full_propagation_to_1e_4() {
             fd[(0, 1)],
             fd[(0, 2)]
         );
-        assert!(worst < 1e-4, "{}: {worst}", tcm.name);
+        checks.push(Check {
+            test: "k_matrices_match_central_finite_differences_of_full_propagation_to_1e_4",
+            case: format!("{}: worst row-relative difference of K", tcm.name),
+            truth: "central differences of n-body propagations (rtol 1e-13)",
+            unit: "",
+            expected: 0.0,
+            got: worst,
+            tolerance: Tolerance::Abs(1e-4),
+            decimals: 9,
+        });
     }
+    verify(&checks);
 }
 
 #[test]
@@ -102,6 +110,7 @@ fn embedded_phoenix_open_equals_code_defaults() {
 /// re-propagated with a 100× tighter tolerance.
 #[test]
 fn paper_tables_4_5_c3_and_biased_impact_probability_open_day16_close() {
+    let mut checks = Vec::new();
     for (name, c3_paper) in [
         ("phoenix-open", 29.1),
         ("phoenix-day16", 24.1),
@@ -120,13 +129,52 @@ fn paper_tables_4_5_c3_and_biased_impact_probability_open_day16_close() {
             d.nominal.entry_latitude_rad.to_degrees(),
             d.entry_fpa_rad.to_degrees()
         );
-        assert!((c3 - c3_paper).abs() / c3_paper < 0.03, "{name}: C3 {c3}");
-        assert!((p - p_paper).abs() / p_paper < 0.03, "{name}: P {p}");
-        assert!(
-            (d.nominal.entry_latitude_rad.to_degrees() - sc.aimpoint.entry_latitude_deg).abs()
-                < 1e-3
-        );
-        assert!((d.entry_fpa_rad.to_degrees() - sc.aimpoint.entry_fpa_deg).abs() < 1e-3);
+        let check = |case: &str, truth, unit, expected, got, tolerance, decimals| Check {
+            test: "paper_tables_4_5_c3_and_biased_impact_probability_open_day16_close",
+            case: format!("{name}: {case}"),
+            truth,
+            unit,
+            expected,
+            got,
+            tolerance,
+            decimals,
+        };
+        checks.push(check(
+            "C3 of the n-body nominal",
+            "Raofi Table 4",
+            "km²/s²",
+            c3_paper,
+            c3,
+            Tolerance::Rel(0.03),
+            3,
+        ));
+        checks.push(check(
+            "impact probability of the biased aimpoint",
+            "Raofi Table 5",
+            "",
+            p_paper,
+            p,
+            Tolerance::Rel(0.03),
+            8,
+        ));
+        checks.push(check(
+            "entry latitude",
+            "the scenario's aimpoint",
+            "deg",
+            sc.aimpoint.entry_latitude_deg,
+            d.nominal.entry_latitude_rad.to_degrees(),
+            Tolerance::Abs(1e-3),
+            4,
+        ));
+        checks.push(check(
+            "entry flight-path angle",
+            "the scenario's aimpoint",
+            "deg",
+            sc.aimpoint.entry_fpa_deg,
+            d.entry_fpa_rad.to_degrees(),
+            Tolerance::Abs(1e-3),
+            4,
+        ));
 
         // Independent re-propagation of the converged start state (6-D, rtol 1e-13).
         let (eph, _, _) = design::ephemeris(&sc).expect("ephemeris");
@@ -147,11 +195,24 @@ fn paper_tables_4_5_c3_and_biased_impact_probability_open_day16_close() {
             miss_b,
             miss.z
         );
-        assert!(
-            miss_b < 1000.0 && miss.z.abs() < 1.0,
-            "{name}: miss {miss_b} m, {} s",
-            miss.z
-        );
+        checks.push(check(
+            "B-plane miss of the re-propagated nominal",
+            "re-propagation at rtol 1e-13",
+            "m",
+            0.0,
+            miss_b,
+            Tolerance::Abs(1000.0),
+            1,
+        ));
+        checks.push(check(
+            "LTOF miss of the re-propagated nominal",
+            "re-propagation at rtol 1e-13",
+            "s",
+            0.0,
+            miss.z,
+            Tolerance::Abs(1.0),
+            4,
+        ));
 
         // The paper's aimpoint selection: a point of the 0.8e-4 contour, on the aimpoint's
         // side of Mars (B·R < 0 here), costing no more than the contour's other points.
@@ -166,7 +227,15 @@ fn paper_tables_4_5_c3_and_biased_impact_probability_open_day16_close() {
             sel.linear_dv_m_s[sel.selected],
             sel.removal_dv_m_s
         );
-        assert!((sel.impact_probability / sel.probability - 1.0).abs() < 1e-6);
+        checks.push(check(
+            "impact probability of the selected aimpoint",
+            "the selection's contour level",
+            "",
+            sel.probability,
+            sel.impact_probability,
+            Tolerance::Rel(1e-6),
+            8,
+        ));
         assert!(b.x < 0.0 && d.nominal.target.x < 0.0);
         assert!(
             sel.linear_dv_m_s
@@ -174,6 +243,7 @@ fn paper_tables_4_5_c3_and_biased_impact_probability_open_day16_close() {
                 .all(|&c| c >= sel.linear_dv_m_s[sel.selected])
         );
     }
+    verify(&checks);
 }
 
 /// Truth: JPL DE421 itself. The same design on the `de421.bsp` kernel (anise) instead of the
@@ -235,6 +305,15 @@ fn paper_table5_statistical_aimpoint_selection_lands_near_the_papers_choice() {
         st.total_dv99_m_s[det_index],
         dist_km
     );
-    assert!(dist_km < 50_000.0, "{dist_km} km");
     assert!(best_v <= st.total_dv99_m_s[det_index]);
+    verify(&[Check {
+        test: "paper_table5_statistical_aimpoint_selection_lands_near_the_papers_choice",
+        case: "PHX Open: distance of the least-ΔV99 contour point from the paper's aimpoint".into(),
+        truth: "Raofi Table 5 aimpoint (−430 000, −74 400) km",
+        unit: "km",
+        expected: 0.0,
+        got: dist_km,
+        tolerance: Tolerance::Abs(50_000.0),
+        decimals: 0,
+    }]);
 }

@@ -4,73 +4,73 @@
 //! * the TCM-1/TCM-2 joint optimization never spends more than correcting fully at TCM-1 on
 //!   the chain's own samples.
 
+mod common;
+
+use common::{linear_open, mc_design, quiet, scenario};
 use marsnet_scenario::{Source, load};
-use marsnet_stats::{ProgressOptions, Shard};
+use marsnet_stats::Shard;
 use marsnet_tcm::chain::Chain;
 use marsnet_tcm::design;
 use marsnet_tcm::mc;
 use marsnet_tcm::scenario::TcmScenario;
-
-fn scenario(name: &str) -> TcmScenario {
-    load::<TcmScenario>(&Source::embedded(name, "tcm").expect("embedded"), &[])
-        .expect("loads")
-        .scenario
-}
-
-fn quiet() -> ProgressOptions {
-    ProgressOptions {
-        enabled: false,
-        label: String::new(),
-    }
-}
+use marsnet_validation::{Check, Tolerance, verify};
 
 #[test]
 fn lincov_and_monte_carlo_delivery_sigmas_agree_within_3_percent() {
     // The two nonlinear parts of the chain, which LinCov does not model, switched off: the
     // TCM-1/TCM-2 joint optimization and the minimum-burn threshold.
-    let mut sc = scenario("phoenix-open");
-    sc.mc.joint_tcm12 = false;
-    sc.mc.min_burn_m_s = 0.0;
-    let (eph, launch, arrival) = design::ephemeris(&sc).expect("ephemeris");
-    let d =
-        design::run_with(&sc, &eph, launch, arrival, design::Scope::MonteCarlo).expect("design");
+    let sc = linear_open();
+    let d = mc_design(&sc);
     let trials: Vec<u64> = (0..5000).collect();
     let t = std::time::Instant::now();
     let run = mc::run(&sc, &d, &trials, &quiet()).expect("mc");
     println!("5000 samples in {:.3?}", t.elapsed());
-    assert_lincov_agrees(&run.results.tcms, "");
+    let checks: Vec<Check> = lincov_rows(&run.results.tcms, "")
+        .into_iter()
+        .map(|(case, unit, expected, got)| Check {
+            test: "lincov_and_monte_carlo_delivery_sigmas_agree_within_3_percent",
+            case,
+            truth: "LinCov",
+            unit,
+            expected,
+            got,
+            tolerance: Tolerance::Rel(0.03),
+            decimals: 5,
+        })
+        .collect();
+    verify(&checks);
 }
 
-/// Every delivery σ of `rows` within 3 % of its LinCov value (printing both).
-fn assert_lincov_agrees(rows: &[marsnet_tcm::mc::results::TcmStats], label: &str) {
+/// Every delivery σ of `rows` and its LinCov value (printing both), as (case, unit, LinCov,
+/// Monte Carlo); the tests check them within 3 %.
+fn lincov_rows(
+    rows: &[marsnet_tcm::mc::results::TcmStats],
+    label: &str,
+) -> Vec<(String, &'static str, f64, f64)> {
+    let mut out = Vec::new();
     for row in rows {
         let (m, l) = (&row.delivery, &row.lincov);
-        for (what, got, want) in [
-            ("sigma B.R km", m.sigma_b_r_km, l.sigma_b_r_km),
-            ("sigma B.T km", m.sigma_b_t_km, l.sigma_b_t_km),
-            ("sigma LTOF s", m.sigma_ltof_s, l.sigma_ltof_s),
-            ("sigma FPA deg", m.sigma_fpa_deg, l.sigma_fpa_deg),
+        for (what, unit, got, want) in [
+            ("sigma B.R", "km", m.sigma_b_r_km, l.sigma_b_r_km),
+            ("sigma B.T", "km", m.sigma_b_t_km, l.sigma_b_t_km),
+            ("sigma LTOF", "s", m.sigma_ltof_s, l.sigma_ltof_s),
+            ("sigma FPA", "deg", m.sigma_fpa_deg, l.sigma_fpa_deg),
         ] {
             println!(
-                "{}{label} {what}: LinCov {want:.5}, Monte Carlo {got:.5} ({:+.2} %)",
+                "{}{label} {what} {unit}: LinCov {want:.5}, Monte Carlo {got:.5} ({:+.2} %)",
                 row.name,
                 100.0 * (got / want - 1.0)
             );
-            assert!(
-                (got - want).abs() / want < 0.03,
-                "{} {what}: {got} vs {want}",
-                row.name
-            );
+            out.push((format!("{}{label} {what}", row.name), unit, want, got));
         }
     }
+    out
 }
 
 #[test]
 fn same_seed_identical_for_1_and_2_threads_and_for_4_shards_concatenated() {
     let sc = scenario("phoenix-open");
-    let (eph, launch, arrival) = design::ephemeris(&sc).expect("ephemeris");
-    let d =
-        design::run_with(&sc, &eph, launch, arrival, design::Scope::MonteCarlo).expect("design");
+    let d = mc_design(&sc);
     let trials: Vec<u64> = (0..2000).collect();
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -108,9 +108,7 @@ fn same_seed_identical_for_1_and_2_threads_and_for_4_shards_concatenated() {
 #[test]
 fn property_joint_tcm12_never_worse_than_full_correction_at_tcm1_on_phoenix_misses() {
     let sc = scenario("phoenix-open");
-    let (eph, launch, arrival) = design::ephemeris(&sc).expect("ephemeris");
-    let d =
-        design::run_with(&sc, &eph, launch, arrival, design::Scope::MonteCarlo).expect("design");
+    let d = mc_design(&sc);
     let chain = Chain::new(&sc, &d).expect("chain");
     let joint = chain.joint.expect("joint on by default");
     let k1_inv = chain.tcms[0].k.try_inverse().expect("K1");
@@ -163,9 +161,7 @@ fn entry_targets_hold_the_entry_fpa_that_bplane_targets_leave_to_vinf() {
     let trials: Vec<u64> = (0..5000).collect();
     let mut sigmas = Vec::new();
     for sc in [&plain, &study] {
-        let (eph, launch, arrival) = design::ephemeris(sc).expect("ephemeris");
-        let d =
-            design::run_with(sc, &eph, launch, arrival, design::Scope::MonteCarlo).expect("design");
+        let d = mc_design(sc);
         let run = mc::run(sc, &d, &trials, &quiet()).expect("mc");
         let last = run.results.tcms.last().expect("tcm");
         // B-plane-only mapping: dγ/d|B| = (v∞/(r_E v_E)) / |sin γ_E| (rad per m).
@@ -201,10 +197,16 @@ fn entry_targets_hold_the_entry_fpa_that_bplane_targets_leave_to_vinf() {
     let (plain_s, plain_b) = sigmas[0];
     let (entry_s, _) = sigmas[1];
     assert!(entry_s < 0.5 * plain_s, "{entry_s} vs {plain_s}");
-    assert!(
-        (entry_s / plain_b - 1.0).abs() < 0.15,
-        "{entry_s} vs {plain_b}"
-    );
+    verify(&[Check {
+        test: "entry_targets_hold_the_entry_fpa_that_bplane_targets_leave_to_vinf",
+        case: "sigma FPA after TCM-6 with entry targets".into(),
+        truth: "B-plane-only part of the B-plane-targets sigma FPA (two-body geometry)",
+        unit: "deg",
+        expected: plain_b,
+        got: entry_s,
+        tolerance: Tolerance::Rel(0.15),
+        decimals: 4,
+    }]);
 }
 
 /// Truth: the ellipse model itself. A 6 × 6 injection covariance at the start state that is
@@ -215,12 +217,8 @@ fn entry_targets_hold_the_entry_fpa_that_bplane_targets_leave_to_vinf() {
 #[test]
 fn covariance_inputs_reproduce_the_ellipse_model_and_agree_with_lincov() {
     use marsnet_tcm::covariance::{CovarianceFrame, StateCovariance};
-    let mut sc = scenario("phoenix-open");
-    sc.mc.joint_tcm12 = false;
-    sc.mc.min_burn_m_s = 0.0;
-    let (eph, launch, arrival) = design::ephemeris(&sc).expect("ephemeris");
-    let d =
-        design::run_with(&sc, &eph, launch, arrival, design::Scope::MonteCarlo).expect("design");
+    let sc = linear_open();
+    let d = mc_design(&sc);
     let phi1 = d.tcms[0].phi_to_eval.fixed_view::<6, 3>(0, 3).into_owned();
     let p_x = phi1 * d.fom.p_v * phi1.transpose();
     let inv = d.phi_eval_start.try_inverse().expect("invertible STM");
@@ -248,9 +246,7 @@ fn covariance_inputs_reproduce_the_ellipse_model_and_agree_with_lincov() {
         // A floor of (1 m)² and (1 µm/s)² keeps the rank-3 matrix PSD after the round trip.
         matrix_km_km_s: as_rows(&p0, [1e-6, 1e-18]),
     });
-    let d2 = design::run_with(&alt, &eph, launch, arrival, design::Scope::MonteCarlo)
-        .expect("design with covariance");
-    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    let d2 = mc_design(&alt);
     println!(
         "FOM: ellipse {:.6} m/s, covariance {:.6}; sigma LTOF {:.3} vs {:.3} s; impact probability {:.6e} vs {:.6e}",
         d.fom.fom_m_s,
@@ -260,17 +256,49 @@ fn covariance_inputs_reproduce_the_ellipse_model_and_agree_with_lincov() {
         d.bias.impact_probability,
         d2.bias.impact_probability
     );
-    assert!(rel(d2.fom.fom_m_s, d.fom.fom_m_s) < 1e-6);
-    assert!(rel(d2.fom.sigma_ltof_s, d.fom.sigma_ltof_s) < 1e-6);
-    assert!(rel(d2.bias.impact_probability, d.bias.impact_probability) < 1e-6);
+    let same = |case: String, unit, expected, got, decimals| Check {
+        test: "covariance_inputs_reproduce_the_ellipse_model_and_agree_with_lincov",
+        case,
+        truth: "the ellipse model",
+        unit,
+        expected,
+        got,
+        tolerance: Tolerance::Rel(1e-6),
+        decimals,
+    };
+    let mut checks = vec![
+        same("FOM".into(), "m/s", d.fom.fom_m_s, d2.fom.fom_m_s, 6),
+        same(
+            "sigma LTOF".into(),
+            "s",
+            d.fom.sigma_ltof_s,
+            d2.fom.sigma_ltof_s,
+            3,
+        ),
+        same(
+            "impact probability of the biased aimpoint".into(),
+            "",
+            d.bias.impact_probability,
+            d2.bias.impact_probability,
+            8,
+        ),
+    ];
     let l1 = marsnet_tcm::lincov::run(&Chain::new(&sc, &d).expect("chain"));
     let l2 = marsnet_tcm::lincov::run(&Chain::new(&alt, &d2).expect("chain"));
-    for (a, b) in l1.iter().zip(&l2) {
-        for i in 0..3 {
-            assert!(
-                rel(b.cov[(i, i)].sqrt(), a.cov[(i, i)].sqrt()) < 1e-6,
-                "{i}"
-            );
+    for (k, (a, b)) in l1.iter().zip(&l2).enumerate() {
+        let rows = [
+            ("sigma B.R", "km", 1e3),
+            ("sigma B.T", "km", 1e3),
+            ("sigma LTOF", "s", 1.0),
+        ];
+        for (i, (what, unit, per_unit)) in rows.into_iter().enumerate() {
+            checks.push(same(
+                format!("LinCov row {} {what}", k + 1),
+                unit,
+                a.cov[(i, i)].sqrt() / per_unit,
+                b.cov[(i, i)].sqrt() / per_unit,
+                3,
+            ));
         }
     }
 
@@ -287,5 +315,16 @@ fn covariance_inputs_reproduce_the_ellipse_model_and_agree_with_lincov() {
     }
     let trials: Vec<u64> = (0..5000).collect();
     let run = mc::run(&alt, &d2, &trials, &quiet()).expect("mc");
-    assert_lincov_agrees(&run.results.tcms[2..], " (OD state covariance)");
+    let od = lincov_rows(&run.results.tcms[2..], " (OD state covariance)");
+    checks.extend(od.into_iter().map(|(case, unit, expected, got)| Check {
+        test: "covariance_inputs_reproduce_the_ellipse_model_and_agree_with_lincov",
+        case,
+        truth: "LinCov",
+        unit,
+        expected,
+        got,
+        tolerance: Tolerance::Rel(0.03),
+        decimals: 5,
+    }));
+    verify(&checks);
 }

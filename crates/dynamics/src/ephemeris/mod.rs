@@ -25,7 +25,7 @@ pub mod vsop;
 use nalgebra::{Vector3, Vector6};
 use thiserror::Error;
 
-pub use spk::SpkEphemeris;
+pub use spk::{SpkEphemeris, SpkProblem};
 pub use table::TabulatedEphemeris;
 pub use vsop::Vsop87Ephemeris;
 
@@ -91,10 +91,17 @@ pub enum EphemerisError {
         max_s: f64,
     },
     /// A tabulated ephemeris was asked for with a bad grid.
-    #[error("bad ephemeris table: {details}")]
+    #[error(
+        "bad ephemeris table: span [{t0_s}, {t1_s}] s, step {step_s} s (times must be finite, \
+         the step > 0 and the end not before the start)"
+    )]
     InvalidTable {
-        /// What is wrong.
-        details: String,
+        /// First epoch asked for, TDB seconds past J2000.
+        t0_s: f64,
+        /// Last epoch asked for, TDB seconds past J2000.
+        t1_s: f64,
+        /// Node spacing asked for, s.
+        step_s: f64,
     },
     /// The ephemeris has no data for this body.
     #[error("{body} is not in this ephemeris")]
@@ -103,11 +110,43 @@ pub enum EphemerisError {
         body: Body,
     },
     /// An SPK kernel could not be loaded or evaluated (see [`SpkEphemeris`]).
-    #[error("SPK ephemeris: {details}")]
+    #[error("SPK ephemeris: {}: {problem}", path.display())]
     Spk {
-        /// What went wrong: the kernel's path and the reason (anise's message where it has one).
-        details: String,
+        /// The kernel.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        problem: SpkProblem,
     },
+}
+
+/// The start of every heliocentric [`Ephemeris::state_icrf`]: [`EphemerisError::NonFiniteEpoch`]
+/// for a NaN or infinite epoch, `Some(zeros)` for [`Body::Sun`] (the origin), else `None` (the
+/// implementation evaluates the body).
+pub(crate) fn sun_or_bad_epoch(
+    body: Body,
+    tdb_s: f64,
+) -> Result<Option<Vector6<f64>>, EphemerisError> {
+    if !tdb_s.is_finite() {
+        return Err(EphemerisError::NonFiniteEpoch { tdb_s });
+    }
+    Ok((body == Body::Sun).then(Vector6::zeros))
+}
+
+/// [`EphemerisError::OutOfRange`] unless `min_s ≤ tdb_s ≤ max_s` (TDB seconds past J2000).
+pub(crate) fn within_span(
+    body: Body,
+    tdb_s: f64,
+    (min_s, max_s): (f64, f64),
+) -> Result<(), EphemerisError> {
+    if tdb_s < min_s || tdb_s > max_s {
+        return Err(EphemerisError::OutOfRange {
+            body,
+            tdb_s,
+            min_s,
+            max_s,
+        });
+    }
+    Ok(())
 }
 
 /// A source of heliocentric planetary states in ICRF/EME2000.

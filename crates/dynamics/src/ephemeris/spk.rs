@@ -95,7 +95,7 @@ use anise::prelude::Frame;
 use hifitime::{Duration, Epoch};
 use nalgebra::Vector6;
 
-use super::{Body, Ephemeris, EphemerisError};
+use super::{Body, Ephemeris, EphemerisError, sun_or_bad_epoch, within_span};
 
 /// NAIF id of the Sun.
 pub const NAIF_SUN: i32 = 10;
@@ -155,25 +155,34 @@ impl SpkEphemeris {
     /// not a DAF/SPK, has a segment on a needed chain outside the J2000 frame or of a data type
     /// anise cannot evaluate, or gives none of the three bodies relative to the Sun.
     pub fn open(path: &Path) -> Result<Self, EphemerisError> {
-        let fail = |what: String| EphemerisError::Spk {
-            details: format!("{}: {what}", path.display()),
+        let fail = |problem: SpkProblem| EphemerisError::Spk {
+            path: path.to_path_buf(),
+            problem,
         };
-        let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read: {e}")))?;
-        let spk = SPK::parse(bytes.as_slice())
-            .map_err(|e| fail(format!("not a readable DAF/SPK file: {e}")))?;
+        let bytes = std::fs::read(path).map_err(|e| {
+            fail(SpkProblem::Read {
+                reason: e.to_string(),
+            })
+        })?;
+        let spk = SPK::parse(bytes.as_slice()).map_err(|e| {
+            fail(SpkProblem::NotDaf {
+                reason: e.to_string(),
+            })
+        })?;
         drop(bytes);
-        let kind = spk
-            .file_record
-            .identification()
-            .map_err(|e| fail(format!("not a DAF/SPK file: file record {e}")))?;
+        let kind = spk.file_record.identification().map_err(|e| {
+            fail(SpkProblem::FileRecord {
+                reason: e.to_string(),
+            })
+        })?;
         if kind != "SPK" {
-            return Err(fail(format!("a DAF/{kind} file, not an SPK")));
+            return Err(fail(SpkProblem::NotSpk {
+                kind: kind.to_string(),
+            }));
         }
         let (nd, ni) = (spk.file_record.nd(), spk.file_record.ni());
         if (nd, ni) != (2, 6) {
-            return Err(fail(format!(
-                "DAF summary format ND = {nd}, NI = {ni}, an SPK has ND = 2, NI = 6"
-            )));
+            return Err(fail(SpkProblem::SummaryFormat { nd, ni }));
         }
         let almanac = Almanac::default().with_spk_as(spk, Some(path.display().to_string()));
 
@@ -208,11 +217,7 @@ impl SpkEphemeris {
             }
         }
         if targets.iter().all(Option::is_none) {
-            return Err(fail(format!(
-                "no Earth ({NAIF_EARTH}), Mars ({NAIF_MARS} or {NAIF_MARS_BARYCENTER}) or \
-                 Jupiter barycentre ({NAIF_JUPITER_BARYCENTER}) relative to the Sun \
-                 ({NAIF_SUN}) over a common span"
-            )));
+            return Err(fail(SpkProblem::NoBodies));
         }
         Ok(Self {
             almanac,
@@ -260,23 +265,13 @@ impl SpkEphemeris {
 
 impl Ephemeris for SpkEphemeris {
     fn state_icrf(&self, body: Body, tdb_s: f64) -> Result<Vector6<f64>, EphemerisError> {
-        if !tdb_s.is_finite() {
-            return Err(EphemerisError::NonFiniteEpoch { tdb_s });
-        }
-        if body == Body::Sun {
-            return Ok(Vector6::zeros());
+        if let Some(origin) = sun_or_bad_epoch(body, tdb_s)? {
+            return Ok(origin);
         }
         let target = self
             .target(body)
             .ok_or(EphemerisError::BodyNotAvailable { body })?;
-        if tdb_s < target.min_s || tdb_s > target.max_s {
-            return Err(EphemerisError::OutOfRange {
-                body,
-                tdb_s,
-                min_s: target.min_s,
-                max_s: target.max_s,
-            });
-        }
+        within_span(body, tdb_s, (target.min_s, target.max_s))?;
         let state = self
             .almanac
             .translate(
@@ -286,11 +281,13 @@ impl Ephemeris for SpkEphemeris {
                 None,
             )
             .map_err(|e| EphemerisError::Spk {
-                details: format!(
-                    "{}: {body} (NAIF {}) at {tdb_s} s TDB past J2000: {e}",
-                    self.path.display(),
-                    target.naif_id
-                ),
+                path: self.path.clone(),
+                problem: SpkProblem::Evaluate {
+                    body,
+                    naif_id: target.naif_id,
+                    tdb_s,
+                    reason: e.to_string(),
+                },
             })?;
         let r = state.radius_km * 1e3;
         let v = state.velocity_km_s * 1e3;
@@ -309,6 +306,115 @@ pub fn spk_epoch(tdb_s: f64) -> Epoch {
     Epoch::from_et_duration(Duration::from_total_nanoseconds(
         whole as i128 * 1_000_000_000 + frac_ns as i128,
     ))
+}
+
+/// Why an SPK kernel could not be loaded or evaluated ([`EphemerisError::Spk`]); the texts of
+/// foreign errors (I/O, anise) are kept as their messages.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum SpkProblem {
+    /// The file could not be read.
+    #[error("cannot read: {reason}")]
+    Read {
+        /// The I/O error's message.
+        reason: String,
+    },
+    /// anise could not parse the bytes as a DAF/SPK.
+    #[error("not a readable DAF/SPK file: {reason}")]
+    NotDaf {
+        /// anise's message.
+        reason: String,
+    },
+    /// The DAF file record is unreadable.
+    #[error("not a DAF/SPK file: file record {reason}")]
+    FileRecord {
+        /// anise's message.
+        reason: String,
+    },
+    /// A DAF of another kind (e.g. a PCK).
+    #[error("a DAF/{kind} file, not an SPK")]
+    NotSpk {
+        /// The DAF kind found.
+        kind: String,
+    },
+    /// The summary format is not an SPK's.
+    #[error("DAF summary format ND = {nd}, NI = {ni}, an SPK has ND = 2, NI = 6")]
+    SummaryFormat {
+        /// Number of double components of a summary.
+        nd: usize,
+        /// Number of integer components of a summary.
+        ni: usize,
+    },
+    /// A body has segments relative to more than one centre.
+    #[error(
+        "NAIF {naif_id} has segments relative to both {centre} and {other}; one centre per \
+         body is supported"
+    )]
+    MixedCentres {
+        /// The body.
+        naif_id: i32,
+        /// The centre of its first segment.
+        centre: i32,
+        /// Another centre.
+        other: i32,
+    },
+    /// A segment is in another frame than J2000/ICRF.
+    #[error(
+        "segment {naif_id} wrt {centre} is in NAIF frame {frame}, only J2000/ICRF \
+         ({NAIF_FRAME_J2000}) is supported"
+    )]
+    NotJ2000 {
+        /// The body.
+        naif_id: i32,
+        /// Its centre.
+        centre: i32,
+        /// The segment's NAIF frame id.
+        frame: i32,
+    },
+    /// A segment is of an SPK data type anise does not evaluate.
+    #[error(
+        "segment {naif_id} wrt {centre} is of SPK data type {data_type}, which anise does not \
+         evaluate"
+    )]
+    UnsupportedType {
+        /// The body.
+        naif_id: i32,
+        /// Its centre.
+        centre: i32,
+        /// The SPK data type number.
+        data_type: i32,
+    },
+    /// A segment is relative to its own target.
+    #[error("segment {naif_id} is relative to itself")]
+    SelfCentred {
+        /// The body.
+        naif_id: i32,
+    },
+    /// The chain of centres does not reach a root.
+    #[error("the chain from NAIF {naif_id} to its root is longer than {MAX_CHAIN} segments")]
+    ChainTooLong {
+        /// The body the chain starts from.
+        naif_id: i32,
+    },
+    /// None of the three bodies is given relative to the Sun.
+    #[error(
+        "no Earth ({NAIF_EARTH}), Mars ({NAIF_MARS} or {NAIF_MARS_BARYCENTER}) or Jupiter \
+         barycentre ({NAIF_JUPITER_BARYCENTER}) relative to the Sun ({NAIF_SUN}) over a common \
+         span"
+    )]
+    NoBodies,
+    /// anise failed to evaluate a state.
+    #[error("{body} (NAIF {naif_id}) at {tdb_s} s TDB past J2000: {reason}")]
+    Evaluate {
+        /// The body asked for.
+        body: Body,
+        /// Its NAIF id.
+        naif_id: i32,
+        /// The epoch, TDB seconds past J2000.
+        tdb_s: f64,
+        /// anise's message.
+        reason: String,
+    },
 }
 
 /// A body's path to the root of the kernel's tree.
@@ -332,7 +438,7 @@ fn segments(almanac: &Almanac, id: i32) -> Vec<SPKSummaryRecord> {
 
 /// Follows `id` → centre → … until an id with no segment. Each node's segments must share one
 /// centre, be in J2000 and be of a type anise evaluates.
-fn chain(almanac: &Almanac, id: i32) -> Result<Chain, String> {
+fn chain(almanac: &Almanac, id: i32) -> Result<Chain, SpkProblem> {
     let mut out = Chain {
         nodes: Vec::new(),
         root: id,
@@ -349,18 +455,18 @@ fn chain(almanac: &Almanac, id: i32) -> Result<Chain, String> {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for s in &segs {
             if s.center_id != centre {
-                return Err(format!(
-                    "NAIF {current} has segments relative to both {centre} and {}; \
-                     one centre per body is supported",
-                    s.center_id
-                ));
+                return Err(SpkProblem::MixedCentres {
+                    naif_id: current,
+                    centre,
+                    other: s.center_id,
+                });
             }
             if s.frame_id != NAIF_FRAME_J2000 {
-                return Err(format!(
-                    "segment {current} wrt {centre} is in NAIF frame {}, only J2000/ICRF \
-                     ({NAIF_FRAME_J2000}) is supported",
-                    s.frame_id
-                ));
+                return Err(SpkProblem::NotJ2000 {
+                    naif_id: current,
+                    centre,
+                    frame: s.frame_id,
+                });
             }
             match s.data_type() {
                 Ok(
@@ -373,11 +479,11 @@ fn chain(almanac: &Almanac, id: i32) -> Result<Chain, String> {
                     | DafDataType::Type13HermiteUnequalStep,
                 ) => {}
                 _ => {
-                    return Err(format!(
-                        "segment {current} wrt {centre} is of SPK data type {}, which anise \
-                         does not evaluate",
-                        s.data_type_i
-                    ));
+                    return Err(SpkProblem::UnsupportedType {
+                        naif_id: current,
+                        centre,
+                        data_type: s.data_type_i,
+                    });
                 }
             }
             lo = lo.min(s.start_epoch_et_s);
@@ -386,13 +492,11 @@ fn chain(almanac: &Almanac, id: i32) -> Result<Chain, String> {
         out.nodes.push(current);
         out.spans.push((lo, hi));
         if centre == current {
-            return Err(format!("segment {current} is relative to itself"));
+            return Err(SpkProblem::SelfCentred { naif_id: current });
         }
         current = centre;
     }
-    Err(format!(
-        "the chain from NAIF {id} to its root is longer than {MAX_CHAIN} segments"
-    ))
+    Err(SpkProblem::ChainTooLong { naif_id: id })
 }
 
 #[cfg(test)]

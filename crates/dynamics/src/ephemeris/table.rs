@@ -20,7 +20,7 @@
 use nalgebra::Vector6;
 use rayon::prelude::*;
 
-use super::{Body, Ephemeris, EphemerisError};
+use super::{Body, Ephemeris, EphemerisError, sun_or_bad_epoch, within_span};
 
 /// An [`Ephemeris`] interpolated from nodes of another one.
 #[derive(Debug, Clone)]
@@ -48,9 +48,7 @@ impl TabulatedEphemeris {
     ) -> Result<Self, EphemerisError> {
         let ok = t0_s.is_finite() && t1_s.is_finite() && step_s.is_finite();
         if !ok || step_s <= 0.0 || t1_s < t0_s {
-            return Err(EphemerisError::InvalidTable {
-                details: format!("span [{t0_s}, {t1_s}] s, step {step_s} s"),
-            });
+            return Err(EphemerisError::InvalidTable { t0_s, t1_s, step_s });
         }
         // At least two nodes, covering t1_s.
         let intervals = (((t1_s - t0_s) / step_s).ceil().max(1.0)) as usize;
@@ -90,11 +88,8 @@ impl TabulatedEphemeris {
 
 impl Ephemeris for TabulatedEphemeris {
     fn state_icrf(&self, body: Body, tdb_s: f64) -> Result<Vector6<f64>, EphemerisError> {
-        if !tdb_s.is_finite() {
-            return Err(EphemerisError::NonFiniteEpoch { tdb_s });
-        }
-        if body == Body::Sun {
-            return Ok(Vector6::zeros());
+        if let Some(origin) = sun_or_bad_epoch(body, tdb_s)? {
+            return Ok(origin);
         }
         let nodes = self
             .bodies
@@ -102,14 +97,7 @@ impl Ephemeris for TabulatedEphemeris {
             .find(|(b, _)| *b == body)
             .map(|(_, n)| n)
             .ok_or(EphemerisError::BodyNotAvailable { body })?;
-        if tdb_s < self.t0_s || tdb_s > self.t1_s {
-            return Err(EphemerisError::OutOfRange {
-                body,
-                tdb_s,
-                min_s: self.t0_s,
-                max_s: self.t1_s,
-            });
-        }
+        within_span(body, tdb_s, (self.t0_s, self.t1_s))?;
         let h = self.step_s;
         let x = (tdb_s - self.t0_s) / h;
         let i = (x.floor() as usize).min(nodes.len() - 2);

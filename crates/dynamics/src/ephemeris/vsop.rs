@@ -46,7 +46,7 @@ use nalgebra::{Vector3, Vector6};
 use vsop87::vsop87a;
 
 use super::frames::ecliptic_to_icrf;
-use super::{AU_M, Body, Ephemeris, EphemerisError};
+use super::{AU_M, Body, Ephemeris, EphemerisError, within_span};
 use crate::time::{J2000_JD, SECONDS_PER_DAY};
 
 /// Central-difference half step for velocities, days (2⁻⁷ day = 675 s, exact in binary).
@@ -135,16 +135,7 @@ fn check(body: Body, tdb_s: f64) -> Result<(), EphemerisError> {
     if !tdb_s.is_finite() {
         return Err(EphemerisError::NonFiniteEpoch { tdb_s });
     }
-    let (min_s, max_s) = Vsop87Ephemeris::span_s(body);
-    if tdb_s < min_s || tdb_s > max_s {
-        return Err(EphemerisError::OutOfRange {
-            body,
-            tdb_s,
-            min_s,
-            max_s,
-        });
-    }
-    Ok(())
+    within_span(body, tdb_s, Vsop87Ephemeris::span_s(body))
 }
 
 /// VSOP87A heliocentric ecliptic-J2000 position, AU, at TDB Julian date `jde`.

@@ -48,28 +48,69 @@ impl<const N: usize> Options<N> {
         self
     }
 
-    fn validate(&self) -> Result<(), String> {
-        if !(self.rtol.is_finite() && self.rtol > 0.0) {
-            return Err(format!("rtol must be finite and > 0 (got {})", self.rtol));
-        }
-        if self.atol.iter().any(|a| !(a.is_finite() && *a > 0.0)) {
-            return Err("every atol component must be finite and > 0".into());
-        }
-        if self.max_step.is_nan() || self.max_step <= 0.0 {
-            return Err(format!("max_step must be > 0 (got {})", self.max_step));
-        }
-        if let Some(h) = self.initial_step
-            && !(h.is_finite() && h > 0.0)
-        {
-            return Err(format!("initial_step must be finite and > 0 (got {h})"));
-        }
-        if !(self.event_time_tol.is_finite() && self.event_time_tol > 0.0) {
-            return Err(format!(
-                "event_time_tol must be finite and > 0 (got {})",
-                self.event_time_tol
-            ));
+    /// The first option outside its allowed range, with its value.
+    fn validate<E: std::error::Error + 'static>(&self) -> Result<(), IntegrationError<E>> {
+        let atol = self.atol.iter().copied().enumerate();
+        let checks = [(OptionName::Rtol, self.rtol)]
+            .into_iter()
+            .chain(atol.map(|(component, v)| (OptionName::Atol { component }, v)))
+            .chain([(OptionName::MaxStep, self.max_step)])
+            .chain(self.initial_step.map(|h| (OptionName::InitialStep, h)))
+            .chain([(OptionName::EventTimeTol, self.event_time_tol)]);
+        for (option, value) in checks {
+            if !option.allows(value) {
+                return Err(IntegrationError::InvalidOption { option, value });
+            }
         }
         Ok(())
+    }
+}
+
+/// An integration option that has an allowed range ([`IntegrationError::InvalidOption`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OptionName {
+    /// [`Options::rtol`].
+    Rtol,
+    /// One component of [`Options::atol`].
+    Atol {
+        /// Index of the state component.
+        component: usize,
+    },
+    /// [`Options::max_step`].
+    MaxStep,
+    /// [`Options::initial_step`].
+    InitialStep,
+    /// [`Options::event_time_tol`].
+    EventTimeTol,
+}
+
+impl OptionName {
+    /// What the option must be, for messages.
+    pub fn requirement(self) -> &'static str {
+        match self {
+            Self::MaxStep => "> 0",
+            _ => "finite and > 0",
+        }
+    }
+
+    /// Whether `value` is allowed (`max_step` may be infinite: no limit).
+    fn allows(self, value: f64) -> bool {
+        match self {
+            Self::MaxStep => value > 0.0,
+            _ => value.is_finite() && value > 0.0,
+        }
+    }
+}
+
+impl std::fmt::Display for OptionName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Rtol => f.write_str("rtol"),
+            Self::Atol { component } => write!(f, "atol[{component}]"),
+            Self::MaxStep => f.write_str("max_step"),
+            Self::InitialStep => f.write_str("initial_step"),
+            Self::EventTimeTol => f.write_str("event_time_tol"),
+        }
     }
 }
 
@@ -161,9 +202,34 @@ pub enum IntegrationError<E: std::error::Error + 'static> {
         /// The limit.
         max_steps: usize,
     },
-    /// Invalid start values or options.
-    #[error("invalid integration input: {0}")]
-    InvalidInput(String),
+    /// An option is outside its allowed range.
+    #[error(
+        "invalid integration input: {option} must be {} (got {value})",
+        option.requirement()
+    )]
+    InvalidOption {
+        /// Which option.
+        option: OptionName,
+        /// Its value.
+        value: f64,
+    },
+    /// The start or end time is NaN or infinite.
+    #[error(
+        "invalid integration input: start and end times must be finite (t0 = {t0}, t_end = \
+         {t_end})"
+    )]
+    NonFiniteTime {
+        /// Start time, s.
+        t0: f64,
+        /// End time, s.
+        t_end: f64,
+    },
+    /// A component of the initial state is NaN or infinite.
+    #[error("invalid integration input: initial state is not finite: {state:?}")]
+    NonFiniteState {
+        /// The initial state.
+        state: Vec<f64>,
+    },
 }
 
 /// The RMS error norm of Hairer's `DOPRI5`.
@@ -283,17 +349,14 @@ pub fn integrate<S, const N: usize>(
 where
     S: OdeSystem<N>,
 {
-    opts.validate().map_err(IntegrationError::InvalidInput)?;
+    opts.validate()?;
     if !t0.is_finite() || !t_end.is_finite() {
-        return Err(IntegrationError::InvalidInput(format!(
-            "start and end times must be finite (t0 = {t0}, t_end = {t_end})"
-        )));
+        return Err(IntegrationError::NonFiniteTime { t0, t_end });
     }
     if y0.iter().any(|v| !v.is_finite()) {
-        return Err(IntegrationError::InvalidInput(format!(
-            "initial state is not finite: {:?}",
-            y0.as_slice()
-        )));
+        return Err(IntegrationError::NonFiniteState {
+            state: y0.as_slice().to_vec(),
+        });
     }
     let mut f = Counted {
         sys,

@@ -27,7 +27,7 @@ pub mod tableau;
 mod dopri5;
 mod events;
 
-pub use dopri5::{DenseSegment, IntegrationError, Options, Solution, integrate};
+pub use dopri5::{DenseSegment, IntegrationError, OptionName, Options, Solution, integrate};
 pub use events::{Direction, Event, EventHit};
 
 use nalgebra::SVector;

@@ -1,7 +1,8 @@
 //! Shared set-up of the DE421 validation tests: the committed reference table.
 #![allow(dead_code)]
 
-use marsnet_dynamics::ephemeris::Body;
+use marsnet_dynamics::ephemeris::{Body, Ephemeris};
+use marsnet_dynamics::time::tdb_seconds_from_jd_tdb;
 use nalgebra::Vector3;
 
 /// One row of the committed DE421 reference table.
@@ -59,5 +60,40 @@ pub fn de421_kernel() -> std::path::PathBuf {
              `{DE421_ENV}=$(python scripts/de421/bsp_path.py) cargo test --release -p \
              marsnet-dynamics -- --include-ignored` (pip install -r scripts/requirements-ci.txt)"
         ),
+    }
+}
+
+/// Seconds per call of `eval(k)` over `k = 0..n` (wall clock), and the sum of its results (to
+/// be checked finite, so that the calls are not optimised away).
+pub fn seconds_per_call(n: u32, mut eval: impl FnMut(u32) -> f64) -> (f64, f64) {
+    let start = std::time::Instant::now();
+    let sum = (0..n).map(&mut eval).sum::<f64>();
+    (start.elapsed().as_secs_f64() / f64::from(n), sum)
+}
+
+/// An ephemeris's state at a reference row's epoch and its distance from the reference.
+pub struct RowError {
+    /// The ephemeris's heliocentric ICRF position, m.
+    pub r_m: Vector3<f64>,
+    /// The ephemeris's heliocentric ICRF velocity, m/s.
+    pub v_m_s: Vector3<f64>,
+    /// `|r − r_reference|`, m.
+    pub dr_m: f64,
+    /// `|v − v_reference|`, m/s.
+    pub dv_m_s: f64,
+}
+
+/// Evaluates `eph` at `row`'s epoch and body and compares with the row.
+pub fn row_error(eph: &dyn Ephemeris, row: &De421Row) -> RowError {
+    let s = eph
+        .state_icrf(row.body, tdb_seconds_from_jd_tdb(row.jd_tdb))
+        .unwrap_or_else(|e| panic!("{} at JD {}: {e}", row.body, row.jd_tdb));
+    let r_m = Vector3::new(s[0], s[1], s[2]);
+    let v_m_s = Vector3::new(s[3], s[4], s[5]);
+    RowError {
+        r_m,
+        v_m_s,
+        dr_m: (r_m - row.r_m).norm(),
+        dv_m_s: (v_m_s - row.v_m_s).norm(),
     }
 }

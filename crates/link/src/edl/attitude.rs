@@ -82,16 +82,8 @@ impl EdlTrajectory {
                 end_s: last,
             });
         }
-        let i = s
-            .partition_point(|x| x.t_s <= t_s)
-            .saturating_sub(1)
-            .min(s.len().saturating_sub(2));
-        let (a, b) = (&s[i], &s[(i + 1).min(s.len() - 1)]);
-        let f = if b.t_s > a.t_s {
-            (t_s - a.t_s) / (b.t_s - a.t_s)
-        } else {
-            0.0
-        };
+        // t_s is within the samples, so the clamp of the fraction is a no-op.
+        let (a, b, f) = self.bracket(t_s);
         let r = a.r_fixed_m + (b.r_fixed_m - a.r_fixed_m) * f;
         let v = a.v_fixed_m_s + (b.v_fixed_m_s - a.v_fixed_m_s) * f;
         Ok(self.attitude_from_fixed(t_s, &r, &v))

@@ -1,9 +1,10 @@
 //! Scenario inputs of the EDL model, with the InSight stand-in defaults.
 
-use marsnet_dynamics::Body;
+use marsnet_dynamics::entry::EntryInterface;
 use marsnet_dynamics::frames::{CartesianState, PlanetRelative};
 use marsnet_dynamics::mars;
 use marsnet_dynamics::trajectory::Tolerances;
+use marsnet_dynamics::{Body, BodyError};
 use serde::{Deserialize, Serialize};
 
 /// Mars for the EDL model, the set [`mars::INSIGHT_EDL`]: μ = 42828.37e9 m³/s², R = 3396.19
@@ -15,6 +16,42 @@ pub fn mars_edl_body() -> Body {
 
 /// Entry interface radius of the InSight stand-in, m (public: 3522.2 km).
 const INSIGHT_ENTRY_RADIUS_M: f64 = 3_522_200.0;
+
+/// Why an [`EdlConfig`] is not physical.
+#[derive(Debug, thiserror::Error)]
+pub enum EdlConfigError {
+    /// The planet (`edl.body`).
+    #[error(transparent)]
+    Body(#[from] BodyError),
+    /// A value outside its allowed range.
+    #[error("{field} = {value} must be {allowed}")]
+    Value {
+        /// The field, dotted below `edl`.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// Two values in the wrong order.
+    #[error("{field} must be {relation}")]
+    Order {
+        /// The field, dotted below `edl`.
+        field: &'static str,
+        /// What it must be relative to the other.
+        relation: &'static str,
+    },
+}
+
+impl EdlConfigError {
+    /// The offending field, dotted below `edl` (`body` for the planet).
+    pub fn field(&self) -> &'static str {
+        match self {
+            Self::Body(_) => "body",
+            Self::Value { field, .. } | Self::Order { field, .. } => field,
+        }
+    }
+}
 
 /// The frame in which the entry speed, flight-path angle and heading are given.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -47,16 +84,21 @@ pub struct EntryState {
 }
 
 impl EntryState {
+    /// The position and velocity as the shared entry interface state (in `velocity_frame`).
+    pub fn interface(&self) -> EntryInterface {
+        EntryInterface {
+            altitude_m: self.altitude_m,
+            lat_deg: self.lat_deg,
+            lon_deg: self.lon_deg,
+            speed_m_s: self.speed_m_s,
+            fpa_deg: self.fpa_deg,
+            heading_deg: self.heading_deg,
+        }
+    }
+
     /// The planet-relative entry state (velocity relative to the rotating planet).
     pub fn planet_relative(&self, body: &Body) -> PlanetRelative {
-        let given = PlanetRelative {
-            lat_rad: self.lat_deg.to_radians(),
-            lon_rad: self.lon_deg.to_radians(),
-            altitude_m: self.altitude_m,
-            speed_m_s: self.speed_m_s,
-            fpa_rad: self.fpa_deg.to_radians(),
-            heading_rad: self.heading_deg.to_radians(),
-        };
+        let given = self.interface().planet_relative();
         match self.velocity_frame {
             VelocityFrame::PlanetRelative => given,
             VelocityFrame::Inertial => {
@@ -280,30 +322,27 @@ impl EdlConfig {
         }
     }
 
-    /// Check that every input is physical; the message names the field.
-    pub fn validate(&self) -> Result<(), String> {
-        self.body.validate().map_err(|e| e.to_string())?;
-        let pos = |name: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
+    /// Check that every input is physical.
+    ///
+    /// # Errors
+    /// The first unphysical input, as [`EdlConfigError`] naming its field.
+    pub fn validate(&self) -> Result<(), EdlConfigError> {
+        self.body.validate()?;
+        let value = |field: &'static str, value: f64, ok: bool, allowed: &'static str| {
+            if ok {
                 Ok(())
             } else {
-                Err(format!("{name} = {v} must be finite and > 0"))
+                Err(EdlConfigError::Value {
+                    field,
+                    value,
+                    allowed,
+                })
             }
         };
-        let nonneg = |name: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(format!("{name} = {v} must be finite and >= 0"))
-            }
-        };
-        let finite = |name: &str, v: f64| {
-            if v.is_finite() {
-                Ok(())
-            } else {
-                Err(format!("{name} = {v} must be finite"))
-            }
-        };
+        let pos = |f, v: f64| value(f, v, v.is_finite() && v > 0.0, "finite and > 0");
+        let nonneg = |f, v: f64| value(f, v, v.is_finite() && v >= 0.0, "finite and >= 0");
+        let finite = |f, v: f64| value(f, v, v.is_finite(), "finite");
+        let order = |field, relation| EdlConfigError::Order { field, relation };
         let e = &self.entry;
         finite("entry.lat_deg", e.lat_deg)?;
         finite("entry.lon_deg", e.lon_deg)?;
@@ -339,12 +378,12 @@ impl EdlConfig {
         nonneg("sequence.legs_delay_s", s.legs_delay_s)?;
         nonneg("sequence.heatshield_mass_kg", s.heatshield_mass_kg)?;
         if s.heatshield_mass_kg >= self.aeroshell.entry_mass_kg {
-            return Err("sequence.heatshield_mass_kg must be below the entry mass".into());
+            return Err(order("sequence.heatshield_mass_kg", "below the entry mass"));
         }
         pos("sequence.separation_height_m", s.separation_height_m)?;
         finite("sequence.surface_altitude_m", s.surface_altitude_m)?;
         if e.altitude_m <= s.surface_altitude_m + s.separation_height_m {
-            return Err("entry.altitude_m must be above the separation altitude".into());
+            return Err(order("entry.altitude_m", "above the separation altitude"));
         }
         let p = &self.powered_descent;
         pos("powered_descent.touchdown_speed_m_s", p.touchdown_speed_m_s)?;
@@ -353,9 +392,10 @@ impl EdlConfig {
             p.constant_velocity_height_m,
         )?;
         if p.constant_velocity_height_m >= s.separation_height_m {
-            return Err(
-                "powered_descent.constant_velocity_height_m must be below separation".into(),
-            );
+            return Err(order(
+                "powered_descent.constant_velocity_height_m",
+                "below separation",
+            ));
         }
         let a = &self.attitude;
         finite("attitude.roll_deg", a.roll_deg)?;

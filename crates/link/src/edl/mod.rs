@@ -77,8 +77,8 @@ use nalgebra::Vector3;
 
 pub use attitude::{Antenna, Attitude, inertial_to_icrf};
 pub use config::{
-    Aeroshell, AttitudeConfig, EdlConfig, EntryState, Parachute, ParachuteTrigger, PoweredDescent,
-    Sequence, SpeedOfSound, VelocityFrame, mars_edl_body,
+    Aeroshell, AttitudeConfig, EdlConfig, EdlConfigError, EntryState, Parachute, ParachuteTrigger,
+    PoweredDescent, Sequence, SpeedOfSound, VelocityFrame, mars_edl_body,
 };
 pub use landing::{LandingSiteOptions, LandingSiteSolution, solve_for_landing_site};
 pub use sequence::fly_edl;
@@ -88,7 +88,7 @@ pub use sequence::fly_edl;
 pub enum EdlError {
     /// An input is not physical.
     #[error("invalid EDL configuration: {0}")]
-    InvalidConfig(String),
+    InvalidConfig(EdlConfigError),
     /// The integrator (or the equations of motion) failed.
     #[error("EDL integration failed")]
     Integration(#[from] IntegrationError<EomError>),
@@ -145,7 +145,7 @@ pub enum Phase {
 }
 
 /// Event times, s since entry.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EdlEvents {
     /// Entry interface (0).
     pub entry_s: f64,
@@ -207,6 +207,26 @@ pub struct EdlTrajectory {
     pub touchdown: LatLon,
     /// Touchdown speed, m/s.
     pub touchdown_speed_m_s: f64,
+}
+
+impl EdlTrajectory {
+    /// The samples around `t_s` and the fraction of the way from the first to the second,
+    /// clamped to [0, 1] (the last two samples past the end; 0 between equal times). Needs at
+    /// least one sample.
+    pub(crate) fn bracket(&self, t_s: f64) -> (&EdlSample, &EdlSample, f64) {
+        let s = &self.samples;
+        let i = s
+            .partition_point(|x| x.t_s <= t_s)
+            .saturating_sub(1)
+            .min(s.len().saturating_sub(2));
+        let (a, b) = (&s[i], &s[(i + 1).min(s.len() - 1)]);
+        let f = if b.t_s > a.t_s {
+            ((t_s - a.t_s) / (b.t_s - a.t_s)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (a, b, f)
+    }
 }
 
 /// The embedded Mars-GRAM 2010 nominal table (with temperature), zero density above 200 km and

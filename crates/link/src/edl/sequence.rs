@@ -5,7 +5,7 @@ use marsnet_dynamics::frames::{fixed_to_inertial, inertial_to_fixed, local_une};
 use marsnet_dynamics::integrator::{DenseSegment, Direction, Event, integrate};
 use marsnet_dynamics::sphere::{LatLon, destination};
 use marsnet_dynamics::{Body, CartesianEom, PlanetRelative, Vehicle};
-use nalgebra::{Vector3, Vector6};
+use nalgebra::{SVector, Vector3, Vector6};
 
 use super::config::{EdlConfig, ParachuteTrigger, SpeedOfSound};
 use super::{EdlError, EdlEvents, EdlSample, EdlTrajectory, Phase};
@@ -77,6 +77,19 @@ fn sample(seg: &DenseSegment<6>, step: f64, next_k: &mut u64, phase: Phase, raw:
     }
 }
 
+/// A terminal event at a falling zero of `g`.
+fn stop_falling<'a, const N: usize>(
+    name: &'static str,
+    g: &'a (dyn Fn(f64, &SVector<f64, N>) -> f64 + Sync),
+) -> Event<'a, N> {
+    Event {
+        name,
+        g,
+        direction: Direction::Falling,
+        terminal: true,
+    }
+}
+
 /// The entry-to-touchdown trajectory of `config` in the atmosphere `table`.
 pub fn fly_edl(config: &EdlConfig, table: &DensityTable) -> Result<EdlTrajectory, EdlError> {
     config.validate().map_err(EdlError::InvalidConfig)?;
@@ -107,18 +120,8 @@ pub fn fly_edl(config: &EdlConfig, table: &DensityTable) -> Result<EdlTrajectory
         atmosphere: table,
     };
     let events = [
-        Event {
-            name: "parachute",
-            g: &deploy,
-            direction: Direction::Falling,
-            terminal: true,
-        },
-        Event {
-            name: "impact",
-            g: &impact,
-            direction: Direction::Falling,
-            terminal: true,
-        },
+        stop_falling("parachute", &deploy),
+        stop_falling("impact", &impact),
     ];
     let x0 = config.entry.inertial_state(&body);
     let sol = integrate(
@@ -143,18 +146,8 @@ pub fn fly_edl(config: &EdlConfig, table: &DensityTable) -> Result<EdlTrajectory
         atmosphere: table,
     };
     let stop_events = [
-        Event {
-            name: "separation",
-            g: &separation,
-            direction: Direction::Falling,
-            terminal: true,
-        },
-        Event {
-            name: "impact",
-            g: &impact,
-            direction: Direction::Falling,
-            terminal: true,
-        },
+        stop_falling("separation", &separation),
+        stop_falling("impact", &impact),
     ];
     let t_heatshield = t_chute + seq.heatshield_delay_s;
     let sol = integrate(

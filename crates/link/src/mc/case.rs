@@ -23,7 +23,8 @@
 //!   touchdown + 1 min and + 5 min; the minimum elevation over [TD, TD + 1 min] and
 //!   [TD, TD + 5 min] at 1 s.
 
-use marsnet_atmosphere::{AtmosphereError, DensityTable, KlModel, PerturbationEnsemble};
+use marsnet_atmosphere::dispersion::{DispersionError, DispersionModel};
+use marsnet_atmosphere::{AtmosphereError, DensityTable};
 use marsnet_dynamics::ephemeris::TabulatedEphemeris;
 use marsnet_linkbudget::assets::flyby::Flyby;
 use nalgebra::Vector3;
@@ -36,7 +37,7 @@ use crate::edl::{EdlConfig, EdlError, EdlEvents, ParachuteTrigger, fly_edl};
 use crate::relay::{
     AssetGeometry, AssetPoint, Epoch, LinkSample, RelayAsset, RelayError, Transmitter, evaluate,
 };
-use crate::scenario::{AtmosphereDispersion, LinkScenario, McConfig};
+use crate::scenario::{LinkScenario, McConfig};
 use crate::track::LanderTrack;
 
 /// Failure of one case.
@@ -74,31 +75,15 @@ pub enum CaseError {
 /// Failure of the set-up shared by the cases.
 #[derive(Debug, thiserror::Error)]
 pub enum SetupError {
-    /// An atmosphere model of the dispersion (`what` names it: `mc.ensembles`, `mc.kl_model`,
-    /// the nominal table).
-    #[error("atmosphere: {what}")]
-    Atmosphere {
-        /// Which model.
-        what: &'static str,
-        /// Cause.
-        #[source]
-        source: AtmosphereError,
-    },
+    /// The nominal density table.
+    #[error("atmosphere: nominal table")]
+    NominalTable(#[source] AtmosphereError),
+    /// The density dispersion's ensembles or KL model.
+    #[error("atmosphere dispersion")]
+    Dispersion(#[from] DispersionError),
     /// Antenna patterns or the tabulated station geometry.
     #[error("relay geometry")]
     Relay(#[from] RelayError),
-}
-
-/// Serde mirror of [`EdlEvents`] (a record field).
-#[derive(Serialize, Deserialize)]
-#[serde(remote = "EdlEvents")]
-struct EdlEventsDef {
-    entry_s: f64,
-    parachute_s: f64,
-    heatshield_s: f64,
-    legs_s: f64,
-    lander_separation_s: f64,
-    touchdown_s: f64,
 }
 
 /// The outcome of one case: the record a shard stores and `merge` concatenates.
@@ -109,7 +94,6 @@ pub struct CaseResult {
     /// Its draws.
     pub draws: CaseDraws,
     /// Its event times, s since entry.
-    #[serde(with = "EdlEventsDef")]
     pub events: EdlEvents,
     /// Per asset: minimum received power in the previous window at each grid time, dBm, as
     /// `f32` (what case_traces.f32 stores).
@@ -135,8 +119,7 @@ pub struct McSetup {
     entry_tdb_s: f64,
     tx: Transmitter,
     nominal_table: DensityTable,
-    ensemble: Option<PerturbationEnsemble>,
-    kl: Option<KlModel>,
+    dispersion: DispersionModel,
     /// Station asset points on a 1 s grid from `station_t0_s` (index by asset).
     station_points: Vec<Option<Vec<AssetPoint>>>,
     station_t0_s: f64,
@@ -155,26 +138,8 @@ impl McSetup {
         entry_tdb_s: f64,
     ) -> Result<Self, SetupError> {
         let mc = &sc.mc;
-        let atm = |what| move |source| SetupError::Atmosphere { what, source };
-        let ensemble = match mc.atmosphere {
-            AtmosphereDispersion::Ensemble => {
-                let sets = mc
-                    .ensembles
-                    .iter()
-                    .map(|n| PerturbationEnsemble::embedded(n))
-                    .collect::<Result<Vec<_>, _>>()
-                    .map_err(atm("mc.ensembles"))?;
-                Some(PerturbationEnsemble::concat(&sets).map_err(atm("mc.ensembles"))?)
-            }
-            _ => None,
-        };
-        let kl = match mc.atmosphere {
-            AtmosphereDispersion::Kl => {
-                Some(KlModel::embedded(&mc.kl_model).map_err(atm("mc.kl_model"))?)
-            }
-            _ => None,
-        };
-        let nominal_table = crate::edl::nominal_atmosphere().map_err(atm("nominal table"))?;
+        let dispersion = DispersionModel::load(mc.atmosphere, &mc.ensembles, &mc.kl_model)?;
+        let nominal_table = crate::edl::nominal_atmosphere().map_err(SetupError::NominalTable)?;
         let pad = 2.0 * mc.entry_time_3sigma_s + 2.0;
         let t0 = design.times_s.first().copied().unwrap_or(0.0) - pad;
         let t1 = design.times_s.last().copied().unwrap_or(0.0) + pad + 600.0;
@@ -201,8 +166,7 @@ impl McSetup {
             eph,
             entry_tdb_s,
             nominal_table,
-            ensemble,
-            kl,
+            dispersion,
             station_points,
             station_t0_s: t0,
         })
@@ -223,14 +187,12 @@ impl McSetup {
 
     /// Profiles in the pooled ensemble (1 without).
     pub fn profiles(&self) -> usize {
-        self.ensemble
-            .as_ref()
-            .map_or(1, PerturbationEnsemble::profiles)
+        self.dispersion.profiles()
     }
 
     /// KL modes (0 without).
     pub fn kl_modes(&self) -> usize {
-        self.kl.as_ref().map_or(0, KlModel::modes)
+        self.dispersion.kl_modes()
     }
 
     /// The draws of `case`.
@@ -241,24 +203,16 @@ impl McSetup {
             case,
             self.orbiters,
             self.flybys,
-            self.profiles(),
-            self.kl_modes(),
+            &self.dispersion,
         )
     }
 
     fn table(&self, case: u64, d: &AtmosphereDraw) -> Result<DensityTable, CaseError> {
-        let err = |source| CaseError::Atmosphere { case, source };
-        Ok(match d {
-            AtmosphereDraw::Nominal => self.nominal_table.clone(),
-            AtmosphereDraw::Profile(k) => match &self.ensemble {
-                Some(e) => e.apply(*k, &self.nominal_table).map_err(err)?,
-                None => self.nominal_table.clone(),
-            },
-            AtmosphereDraw::Kl(xi) => match &self.kl {
-                Some(m) => m.apply(xi, &self.nominal_table).map_err(err)?,
-                None => self.nominal_table.clone(),
-            },
-        })
+        Ok(self
+            .dispersion
+            .apply(d, &self.nominal_table)
+            .map_err(|source| CaseError::Atmosphere { case, source })?
+            .unwrap_or_else(|| self.nominal_table.clone()))
     }
 
     /// The dispersed EDL configuration.

@@ -10,7 +10,10 @@
 use marsnet_stats::TrialStream;
 use serde::{Deserialize, Serialize};
 
-use crate::scenario::{AtmosphereDispersion, McConfig};
+pub use marsnet_atmosphere::dispersion::AtmosphereDraw;
+use marsnet_atmosphere::dispersion::DispersionModel;
+
+use crate::scenario::McConfig;
 
 /// Dispersion sources (stream ids).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -27,17 +30,6 @@ pub enum Source {
     Orbiter = 4,
     /// Flyby targeting.
     Flyby = 5,
-}
-
-/// The atmosphere of one case.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub enum AtmosphereDraw {
-    /// Nominal table.
-    Nominal,
-    /// Profile index into the pooled ensembles.
-    Profile(usize),
-    /// Standard-normal KL coefficients.
-    Kl(Vec<f64>),
 }
 
 /// A flyby's targeting error.
@@ -83,29 +75,17 @@ pub struct CaseDraws {
 }
 
 impl CaseDraws {
-    /// Draw case `case` of `seed`; `profiles` and `kl_modes` size the atmosphere draw.
-    #[allow(clippy::too_many_arguments)]
+    /// Draw case `case` of `seed`; `atmosphere` is the loaded density dispersion.
     pub fn draw(
         cfg: &McConfig,
         seed: u64,
         case: u64,
         orbiters: usize,
         flybys: usize,
-        profiles: usize,
-        kl_modes: usize,
+        atmosphere: &DispersionModel,
     ) -> Self {
         let s = |src: Source| TrialStream::substream(seed, case, src as u32);
-        let atmosphere = match cfg.atmosphere {
-            AtmosphereDispersion::None => AtmosphereDraw::Nominal,
-            AtmosphereDispersion::Ensemble => {
-                AtmosphereDraw::Profile(s(Source::Atmosphere).index(profiles.max(1)))
-            }
-            AtmosphereDispersion::Kl => {
-                let mut xi = vec![0.0; kl_modes];
-                s(Source::Atmosphere).fill_standard_normal(&mut xi);
-                AtmosphereDraw::Kl(xi)
-            }
-        };
+        let atmosphere = atmosphere.draw(|| s(Source::Atmosphere));
         let mut e = s(Source::Entry);
         let dfpa_deg = e.normal(0.0, cfg.entry_fpa_3sigma_deg / 3.0);
         let dheading_deg = e.normal(0.0, cfg.entry_heading_3sigma_deg / 3.0);

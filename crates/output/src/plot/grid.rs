@@ -467,46 +467,8 @@ fn place_contour_labels(fig: &mut Figure, lines: &[LabelledLine], obstacles: &[(
 #[allow(clippy::unwrap_used)]
 mod tests {
     use super::*;
-    use crate::plot::{Marker, PALETTE, VIRIDIS};
-
-    fn cone() -> GridChart {
-        let axis: Vec<f64> = (0..41).map(|k| -10.0 + 0.5 * f64::from(k)).collect();
-        let values: Vec<Option<f64>> = axis
-            .iter()
-            .flat_map(|&y| axis.iter().map(move |&x| x.hypot(y)))
-            .map(|r| (r < 12.0).then_some(r))
-            .collect();
-        GridChart {
-            title: "Cone".into(),
-            x_label: "x [km]".into(),
-            y_label: "y [km]".into(),
-            x: axis.clone(),
-            y: axis,
-            cells: GridCells::Values {
-                values: values.clone(),
-                scale: ColorScale {
-                    missing_label: "no value".into(),
-                    ..ColorScale::viridis(0.0, 12.0, "r [km]")
-                },
-            },
-            contours: vec![Contours::new(
-                "r every 3 km",
-                values,
-                vec![3.0, 6.0, 9.0],
-                Rgb::BLACK,
-                " km",
-            )],
-            series: vec![Series::markers(
-                "centre",
-                vec![(0.0, 0.0)],
-                PALETTE[3],
-                Marker::Star,
-            )],
-            ref_lines: vec![RefLine::horizontal(5.0, "y = 5 km", Rgb::GREY)],
-            aspect: Aspect::Equal,
-            ..GridChart::default()
-        }
-    }
+    use crate::plot::fixtures::cone;
+    use crate::plot::{PALETTE, VIRIDIS};
 
     #[test]
     fn value_grid_renders_svg_and_png() {
@@ -620,15 +582,5 @@ mod tests {
         assert_eq!(edges(&[1.0, 2.0, 4.0]), vec![0.5, 1.5, 3.0, 5.0]);
         assert_eq!(level_text(-3.0, " dB"), "\u{2212}3 dB");
         assert_eq!(level_text(2.5, ""), "2.5");
-    }
-
-    /// Demonstration figures for eyeballing: `cargo test --release -p marsnet-output --
-    /// --ignored demo_grid` writes them to `$PLOT_DEMO_DIR` (default `/tmp/plot-demo`).
-    #[test]
-    #[ignore]
-    fn demo_grid() {
-        let dir = std::env::var("PLOT_DEMO_DIR").unwrap_or_else(|_| "/tmp/plot-demo".into());
-        let dir = Path::new(&dir);
-        eprintln!("{:?}", render_grid(&cone(), dir, "grid_cone").unwrap());
     }
 }

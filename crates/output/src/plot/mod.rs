@@ -38,6 +38,9 @@ use std::path::{Path, PathBuf};
 mod color_scale;
 mod contour;
 mod draw;
+#[cfg(test)]
+#[path = "../../examples/common/mod.rs"]
+mod fixtures;
 mod font;
 mod grid;
 mod key;

@@ -1,31 +1,13 @@
 #![allow(clippy::unwrap_used)]
 
-use std::path::Path;
 use std::time::Instant;
 
 use plotters::prelude::*;
 
 use super::draw::{draw_figure, prepare_chart};
+use super::fixtures::{Rng, line_chart};
 use super::scale::{format_linear, linear_ticks, log_ticks, nice_step};
 use super::*;
-
-/// Deterministic pseudo-random numbers (xorshift) for test data.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn normal(&mut self) -> f64 {
-        let u = self.uniform().max(1e-300);
-        let v = self.uniform();
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
-}
 
 fn check_outputs(files: &[std::path::PathBuf], title: &str) {
     assert_eq!(files.len(), 2);
@@ -42,42 +24,6 @@ fn check_outputs(files: &[std::path::PathBuf], title: &str) {
     let png = std::fs::read(&files[1]).unwrap();
     assert!(png.len() > 1000);
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
-}
-
-fn line_chart() -> Chart {
-    let a: Vec<(f64, f64)> = (0..200)
-        .map(|i| {
-            let t = f64::from(i) * 0.5;
-            (t, 1.0 + (t / 15.0).sin() * 0.8)
-        })
-        .collect();
-    let b: Vec<(f64, f64)> = (0..=20)
-        .map(|i| {
-            let t = f64::from(i) * 5.0;
-            (t, 0.6 * (-t / 40.0).exp())
-        })
-        .collect();
-    Chart {
-        title: "Probe speeds".into(),
-        x_label: "time [s]".into(),
-        y_label: "speed [m/s]".into(),
-        series: vec![
-            Series::line("probe A", a, PALETTE[0]),
-            Series {
-                name: "probe B".into(),
-                points: b,
-                style: SeriesStyle::LineMarkers {
-                    color: PALETTE[1],
-                    width: 2,
-                    size: 3,
-                    marker: Marker::Square,
-                },
-            },
-        ],
-        ref_lines: vec![RefLine::horizontal(0.1, "common speed 0.1 m/s", Rgb::GREY)],
-        bands: vec![Band::vertical(40.0, 55.0, "entry", PALETTE[3])],
-        ..Chart::default()
-    }
 }
 
 #[test]
@@ -400,136 +346,6 @@ fn thirty_thousand_markers_are_fast() {
     // "Well under a second" in release builds; generous for debug builds / loaded machines.
     let limit = if cfg!(debug_assertions) { 20.0 } else { 1.0 };
     assert!(dt < limit, "took {dt} s");
-}
-
-/// Demonstration figures for eyeballing: `cargo test --release -p marsnet-output -- --ignored
-/// demo` writes them to `$PLOT_DEMO_DIR` (default `/tmp/plot-demo`).
-#[test]
-#[ignore]
-fn demo() {
-    let dir = std::env::var("PLOT_DEMO_DIR").unwrap_or_else(|_| "/tmp/plot-demo".into());
-    let dir = Path::new(&dir);
-    let mut rng = Rng(42);
-    let lat0: f64 = -4.6;
-    let mut scatter = |n: usize, lon: f64, lat: f64, s: f64| -> Vec<(f64, f64)> {
-        (0..n)
-            .map(|_| {
-                (
-                    lon + s * rng.normal() / lat0.to_radians().cos(),
-                    lat + s * rng.normal(),
-                )
-            })
-            .collect()
-    };
-    let a = scatter(300, 137.4, -4.6, 0.25);
-    let b = scatter(200, 137.9, -4.4, 0.15);
-    let sites = scatter(6, 137.6, -4.5, 0.3);
-    let map = Chart {
-        title: "Probe landing points (local map to scale)".into(),
-        x_label: "longitude [deg E]".into(),
-        y_label: "latitude [deg N]".into(),
-        series: vec![
-            Series {
-                name: "nominal".into(),
-                points: a,
-                style: SeriesStyle::Markers {
-                    color: PALETTE[0],
-                    size: 3,
-                    marker: Marker::Circle,
-                    filled: true,
-                },
-            },
-            Series {
-                name: "dispersed".into(),
-                points: b,
-                style: SeriesStyle::Markers {
-                    color: PALETTE[1],
-                    size: 3,
-                    marker: Marker::Triangle,
-                    filled: true,
-                },
-            },
-            Series {
-                name: "targets".into(),
-                points: sites,
-                style: SeriesStyle::Markers {
-                    color: PALETTE[3],
-                    size: 7,
-                    marker: Marker::Star,
-                    filled: true,
-                },
-            },
-        ],
-        aspect: Aspect::LatLon { lat0_deg: lat0 },
-        ..Chart::default()
-    };
-    let t0 = Instant::now();
-    eprintln!("{:?}", render(&map, dir, "map").unwrap());
-    eprintln!("{:?}", render(&line_chart(), dir, "lines").unwrap());
-    let mut rng = Rng(5);
-    let h = HistogramChart {
-        title: "Arrival-time error over 5000 trials".into(),
-        x_label: "arrival-time error [s]".into(),
-        values: (0..5000)
-            .map(|_| 3.0 * rng.normal() + 0.5 * rng.uniform())
-            .collect(),
-        bins: 0,
-        ref_lines: vec![
-            RefLine::vertical(6.0, "limit +6 s", PALETTE[3]),
-            RefLine::vertical(-6.0, "limit -6 s", PALETTE[3]),
-        ],
-        ..HistogramChart::default()
-    };
-    eprintln!("{:?}", render_histogram(&h, dir, "hist").unwrap());
-    eprintln!("3 demos in {:.3} s", t0.elapsed().as_secs_f64());
-    // Extra checks: a log axis over many decades and a dense cloud.
-    let log = Chart {
-        title: "Covariance decay".into(),
-        x_label: "time since TCM [h]".into(),
-        y_label: "position σ [m]".into(),
-        series: vec![
-            Series::line(
-                "along-track",
-                (0..200)
-                    .map(|i| {
-                        (
-                            f64::from(i) * 0.5,
-                            3e4 * (-f64::from(i) / 12.0).exp() + 0.02,
-                        )
-                    })
-                    .collect(),
-                PALETTE[0],
-            ),
-            Series::line(
-                "cross-track",
-                (0..200)
-                    .map(|i| (f64::from(i) * 0.5, 2e3 * (-f64::from(i) / 20.0).exp() + 0.5))
-                    .collect(),
-                PALETTE[2],
-            ),
-        ],
-        ref_lines: vec![RefLine::horizontal(1.0, "requirement 1 m", Rgb::GREY)],
-        log_y: true,
-        ..Chart::default()
-    };
-    eprintln!("{:?}", render(&log, dir, "log").unwrap());
-    let mut rng = Rng(9);
-    let cloud = Chart {
-        title: "30 000 markers".into(),
-        x_label: "x [km]".into(),
-        y_label: "y [km]".into(),
-        series: vec![Series::markers(
-            "trials",
-            (0..30_000)
-                .map(|_| (1.0e5 + 3.0e3 * rng.normal(), 2.0e3 * rng.normal()))
-                .collect(),
-            PALETTE[0],
-            Marker::Circle,
-        )],
-        aspect: Aspect::Equal,
-        ..Chart::default()
-    };
-    eprintln!("{:?}", render(&cloud, dir, "cloud").unwrap());
 }
 
 /// Wide lines are split at near-reversals (plotters strokes a wide path as one polygon whose

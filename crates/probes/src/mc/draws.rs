@@ -7,7 +7,10 @@
 use marsnet_stats::TrialStream;
 use serde::Serialize;
 
-use crate::scenario::{AtmosphereDispersion, McConfig};
+pub use marsnet_atmosphere::dispersion::AtmosphereDraw;
+use marsnet_atmosphere::dispersion::DispersionModel;
+
+use crate::scenario::McConfig;
 
 /// A dispersion source of Table 3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -52,17 +55,6 @@ impl Source {
     }
 }
 
-/// The atmosphere of one trial.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub enum AtmosphereDraw {
-    /// Nominal table.
-    Nominal,
-    /// Profile index into the pooled ensembles.
-    Profile(usize),
-    /// Standard-normal KL coefficients.
-    Kl(Vec<f64>),
-}
-
 /// All random inputs of one trial.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Draws {
@@ -90,29 +82,18 @@ impl Draws {
         }
     }
 
-    /// Draw trial `trial` of `seed`. `ensemble_profiles` and `kl_modes` size the atmosphere
-    /// draw. A source with zero magnitude keeps its nominal value.
+    /// Draw trial `trial` of `seed`; `atmosphere` is the loaded density dispersion. A source
+    /// with zero magnitude keeps its nominal value.
     pub fn draw(
         cfg: &McConfig,
         seed: u64,
         trial: u64,
         probes: usize,
-        ensemble_profiles: usize,
-        kl_modes: usize,
+        atmosphere: &DispersionModel,
     ) -> Self {
         let mut d = Self::nominal(probes);
         let s = |src: Source| TrialStream::substream(seed, trial, src.id());
-        d.atmosphere = match cfg.atmosphere {
-            AtmosphereDispersion::None => AtmosphereDraw::Nominal,
-            AtmosphereDispersion::Ensemble => {
-                AtmosphereDraw::Profile(s(Source::Atmosphere).index(ensemble_profiles))
-            }
-            AtmosphereDispersion::Kl => {
-                let mut xi = vec![0.0; kl_modes];
-                s(Source::Atmosphere).fill_standard_normal(&mut xi);
-                AtmosphereDraw::Kl(xi)
-            }
-        };
+        d.atmosphere = atmosphere.draw(|| s(Source::Atmosphere));
         d.dfpa_rad = s(Source::EntryFpa).normal(0.0, cfg.fpa_3sigma_deg.to_radians() / 3.0);
         d.dspeed_m_s = s(Source::EntrySpeed).normal(0.0, cfg.speed_3sigma_m_s / 3.0);
         let mut sb = s(Source::Beta);

@@ -2,7 +2,8 @@
 
 use std::sync::Arc;
 
-use marsnet_atmosphere::{Atmosphere, KlModel, PerturbationEnsemble};
+use marsnet_atmosphere::Atmosphere;
+use marsnet_atmosphere::dispersion::DispersionModel;
 use marsnet_dynamics::Vehicle;
 use marsnet_dynamics::body::SECONDS_PER_DAY;
 use marsnet_dynamics::sphere::LatLon;
@@ -15,7 +16,7 @@ use crate::error::TargetError;
 use crate::mc::draws::{AtmosphereDraw, Draws};
 use crate::mc::record::{TrialRecord, TrialStatus};
 use crate::network::network_errors;
-use crate::scenario::{AtmosphereDispersion, McConfig, Models};
+use crate::scenario::{McConfig, Models};
 
 /// One probe of the network as the Monte Carlo flies it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -38,10 +39,8 @@ pub struct McSetup {
     pub models: Models,
     /// The network, probe by probe, pairs adjacent.
     pub probes: Vec<NetworkProbe>,
-    /// Pooled perturbation ensembles (for `ensemble`).
-    pub ensemble: Option<PerturbationEnsemble>,
-    /// KL model (for `kl`).
-    pub kl: Option<KlModel>,
+    /// The density dispersion (pooled ensembles or KL model).
+    pub dispersion: DispersionModel,
     /// The configuration.
     pub cfg: McConfig,
 }
@@ -77,59 +76,32 @@ impl McSetup {
                 });
             }
         }
-        let ensemble = match cfg.atmosphere {
-            AtmosphereDispersion::Ensemble => {
-                let sets = cfg
-                    .ensembles
-                    .iter()
-                    .map(|n| PerturbationEnsemble::embedded(n))
-                    .collect::<Result<Vec<_>, _>>()?;
-                Some(PerturbationEnsemble::concat(&sets)?)
-            }
-            _ => None,
-        };
-        let kl = match cfg.atmosphere {
-            AtmosphereDispersion::Kl => Some(KlModel::embedded(&cfg.kl_model)?),
-            _ => None,
-        };
+        let dispersion = DispersionModel::load(cfg.atmosphere, &cfg.ensembles, &cfg.kl_model)?;
         Ok(Self {
             models,
             probes,
-            ensemble,
-            kl,
+            dispersion,
             cfg: cfg.clone(),
         })
     }
 
     /// Draw the inputs of `trial` under `seed`.
     pub fn draws(&self, seed: u64, trial: u64) -> Draws {
-        Draws::draw(
-            &self.cfg,
-            seed,
-            trial,
-            self.probes.len(),
-            self.ensemble.as_ref().map_or(1, |e| e.profiles()),
-            self.kl.as_ref().map_or(0, |k| k.modes()),
-        )
+        Draws::draw(&self.cfg, seed, trial, self.probes.len(), &self.dispersion)
     }
 
     fn atmosphere(&self, draw: &AtmosphereDraw) -> Result<Arc<dyn Atmosphere>, TargetError> {
-        let nominal = || {
-            self.models
-                .nominal_table
-                .as_ref()
-                .ok_or(TargetError::NoNominalTable)
-        };
-        Ok(match draw {
-            AtmosphereDraw::Nominal => self.models.atmosphere.clone(),
-            AtmosphereDraw::Profile(k) => match &self.ensemble {
-                Some(e) => Arc::new(e.apply(*k, nominal()?)?),
-                None => self.models.atmosphere.clone(),
-            },
-            AtmosphereDraw::Kl(xi) => match &self.kl {
-                Some(m) => Arc::new(m.apply(xi, nominal()?)?),
-                None => self.models.atmosphere.clone(),
-            },
+        if self.dispersion.is_nominal(draw) {
+            return Ok(self.models.atmosphere.clone());
+        }
+        let nominal = self
+            .models
+            .nominal_table
+            .as_ref()
+            .ok_or(TargetError::NoNominalTable)?;
+        Ok(match self.dispersion.apply(draw, nominal)? {
+            Some(table) => Arc::new(table),
+            None => self.models.atmosphere.clone(),
         })
     }
 

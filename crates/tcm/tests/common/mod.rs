@@ -1,0 +1,39 @@
+//! What the tcm integration tests share: the embedded scenarios, quiet progress, and the
+//! Monte Carlo scope design of a scenario.
+#![allow(dead_code)]
+
+use marsnet_scenario::{Source, load};
+use marsnet_stats::ProgressOptions;
+use marsnet_tcm::design::{self, TcmDesign};
+use marsnet_tcm::scenario::TcmScenario;
+
+/// The embedded tcm scenario `name` (`phoenix-open`, …).
+pub fn scenario(name: &str) -> TcmScenario {
+    load::<TcmScenario>(&Source::embedded(name, "tcm").expect("embedded"), &[])
+        .expect("loads")
+        .scenario
+}
+
+/// No progress bar.
+pub fn quiet() -> ProgressOptions {
+    ProgressOptions {
+        enabled: false,
+        label: String::new(),
+    }
+}
+
+/// The design of `sc` for the Monte Carlo (`design::Scope::MonteCarlo`), on the scenario's
+/// ephemeris, launch and arrival.
+pub fn mc_design(sc: &TcmScenario) -> TcmDesign {
+    let (eph, launch, arrival) = design::ephemeris(sc).expect("ephemeris");
+    design::run_with(sc, &eph, launch, arrival, design::Scope::MonteCarlo).expect("design")
+}
+
+/// PHX Open with the two nonlinear parts of the chain that LinCov does not model switched
+/// off: the TCM-1/TCM-2 joint optimization and the minimum-burn threshold.
+pub fn linear_open() -> TcmScenario {
+    let mut sc = scenario("phoenix-open");
+    sc.mc.joint_tcm12 = false;
+    sc.mc.min_burn_m_s = 0.0;
+    sc
+}
