@@ -55,7 +55,7 @@ pub use outputs::Outputs;
 pub use records::RECORDS_FILE;
 pub use request::{RunRequest, ScenarioChoice, Ui};
 pub use run::{Finished, run};
-pub use study::{Context, Plan, Study, StudyInfo, TrialKeys};
+pub use study::{Context, Plan, Study, StudyInfo, TrialKeys, shard_suffix};
 
 /// The marsnet version written into every output (the workspace version).
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -71,6 +71,16 @@ impl Context {
     }
 }
 
+/// The ` (shard K/N)` that a study's announce line carries for one shard of several; empty for
+/// an unsharded run.
+pub fn shard_suffix(shard: Shard) -> String {
+    if shard == Shard::whole() {
+        String::new()
+    } else {
+        format!(" (shard {shard})")
+    }
+}
+
 /// An analysis: a scenario in, typed results and files out. The engine owns everything else
 /// (scenario loading, `--set`, the output folder, trials, seeds, shards, merge, progress,
 /// summary.json and run.mcap headers).

@@ -138,11 +138,7 @@ impl Study for Mc {
         format!(
             "link mc: scenario {name}, {} cases{}, seed {}, atmosphere {:?}",
             sc.mc.cases,
-            if shard == Shard::whole() {
-                String::new()
-            } else {
-                format!(" (shard {shard})")
-            },
+            marsnet_engine::shard_suffix(shard),
             sc.mc.seed,
             sc.mc.atmosphere
         )

@@ -158,11 +158,7 @@ impl Study for Mc {
         format!(
             "tcm mc: scenario {scenario_name}, {} samples{}, seed {}, TCM-1/2 joint optimization {}",
             sc.mc.samples,
-            if shard == Shard::whole() {
-                String::new()
-            } else {
-                format!(" (shard {shard})")
-            },
+            marsnet_engine::shard_suffix(shard),
             sc.mc.seed,
             if sc.mc.joint_tcm12 { "on" } else { "off" }
         )

@@ -124,11 +124,7 @@ impl Study for Mc {
         format!(
             "target mc: scenario {scenario_name}, {} trials{} x {} probes, seed {}, atmosphere dispersion {}",
             sc.mc.trials,
-            if shard == Shard::whole() {
-                String::new()
-            } else {
-                format!(" (shard {shard})")
-            },
+            marsnet_engine::shard_suffix(shard),
             2 * sc.design.pairs.len(),
             sc.mc.seed,
             format!("{:?}", sc.mc.atmosphere).to_lowercase()
