@@ -9,16 +9,18 @@ use marsnet_probes::targeting::Jacobian;
 use marsnet_scenario::{Source, load};
 use std::hint::black_box;
 
+/// A rayon pool of `threads` worker threads.
+fn pool(threads: usize) -> rayon::ThreadPool {
+    marsnet_stats::thread_pool(threads).expect("pool")
+}
+
 fn benches(c: &mut Criterion) {
     let src = Source::embedded("cerberus-network", "target").expect("embedded");
     let sc = load::<TargetScenario>(&src, &[]).expect("loads").scenario;
     let models = sc.models().expect("models");
     let d = Delivery::new(&models).with_tolerances(sc.design.tolerances(&models.tolerances));
     let carrier = d.carrier(-86_400.0).expect("carrier");
-    let pool1 = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("pool");
+    let pool1 = pool(1);
     c.bench_function("jacobian_forward_e1_day_1_thread", |b| {
         b.iter(|| {
             pool1.install(|| {
@@ -27,10 +29,7 @@ fn benches(c: &mut Criterion) {
             })
         })
     });
-    let pool2 = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .expect("pool");
+    let pool2 = pool(2);
     c.bench_function("target_design_default_2_threads", |b| {
         b.iter(|| {
             pool2.install(|| {

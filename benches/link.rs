@@ -4,10 +4,8 @@
 //! (target ≤ 10 s for 900 cases × 5 assets at 1 s).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use marsnet_link::design::{self, ephemeris, nominal_track};
-use marsnet_link::marco_map::marco_map;
+use marsnet_link::design::{self, MapInputs, ephemeris, nominal_track};
 use marsnet_link::mc::{case::McSetup, run_cases};
-use marsnet_link::phasing::phasing_map;
 use marsnet_link::relay::{Epoch, Transmitter, build_assets, evaluate, lander_approach};
 use marsnet_link::scenario::LinkScenario;
 use marsnet_stats::ProgressOptions;
@@ -27,26 +25,17 @@ fn benches(c: &mut Criterion) {
     let approach = lander_approach(&track, entry).expect("approach");
     let tx = Transmitter::from_scenario(&sc).expect("patterns");
     let assets = build_assets(&sc, ep, &track, &approach.vinf_icrf_m_s).expect("assets");
+    let maps = MapInputs {
+        ep,
+        track: &track,
+        approach: &approach,
+        tx: &tx,
+    };
     c.bench_function("link_phasing_map_121x151", |b| {
-        b.iter(|| {
-            phasing_map(&sc.phasing, &assets[0], &tx, ep, &track, -420.0, 300.0).expect("map")
-        })
+        b.iter(|| maps.phasing(&sc, &assets[0]).expect("map"))
     });
     c.bench_function("link_marco_map_41x41", |b| {
-        b.iter(|| {
-            marco_map(
-                &sc.marco_map,
-                &sc.flybys[0],
-                &assets[1],
-                &tx,
-                ep,
-                &track,
-                &sc.timeline,
-                &approach,
-                &sc.transmitter.plasma,
-            )
-            .expect("map")
-        })
+        b.iter(|| maps.marco(&sc, &assets[1]).expect("map"))
     });
     let d = design::run_with(&sc, &eph, entry).expect("design");
     let setup = McSetup::new(&sc, d.clone(), eph.clone(), entry).expect("setup");
@@ -58,10 +47,7 @@ fn benches(c: &mut Criterion) {
         })
     });
     let cases: Vec<u64> = (0..900).collect();
-    let quiet = ProgressOptions {
-        enabled: false,
-        label: String::new(),
-    };
+    let quiet = ProgressOptions::default();
     let mut g = c.benchmark_group("link_mc");
     g.sample_size(10);
     g.bench_function("link_mc_900_cases", |b| {

@@ -1,17 +1,18 @@
 //! `target mc` hot paths: one trial (atmosphere profile, 3 back-propagations, 6 flights) and a
 //! 500-trial run on 2 threads (the study's design step — models, network design, set-up,
-//! nominal network — then its trials, as the engine runs them, without writing outputs). The whole default run (5000 trials) is timed in the README with
-//! `/usr/bin/time` (spec target ≤ 5 s wall on 2 cores).
+//! nominal network — then its trials, as the engine runs them, without writing outputs). The
+//! whole default run (5000 trials) is timed in the README with `/usr/bin/time` (spec target
+//! ≤ 5 s wall on 2 cores).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marsnet_dynamics::sphere::LatLon;
-use marsnet_engine::{Context, Study};
+use marsnet_engine::{Context, Run, Study};
 use marsnet_probes::TargetScenario;
 use marsnet_probes::delivery::Delivery;
 use marsnet_probes::mc::{McSetup, trial_record};
 use marsnet_probes::study::Mc;
 use marsnet_scenario::{Source, load};
-use marsnet_stats::{ProgressOptions, Shard, run_trials};
+use marsnet_stats::{ProgressOptions, run_trials, thread_pool};
 use std::hint::black_box;
 
 fn benches(c: &mut Criterion) {
@@ -33,20 +34,17 @@ fn benches(c: &mut Criterion) {
     });
     sc.mc.trials = 500;
     let quiet = ProgressOptions::default();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .expect("pool");
+    let pool = thread_pool(2).expect("pool");
     c.bench_function("mc_500_trials_2_threads_including_design", |b| {
         b.iter(|| {
             pool.install(|| {
-                let ctx = Context {
-                    shard: Shard::whole(),
-                    progress: false,
+                let design = Mc.design(&Context::quiet(&sc)).expect("design");
+                let run = Run::<Mc> {
+                    scenario: &sc,
+                    design: &design,
                 };
-                let design = Mc.design(&sc, &ctx).expect("design");
                 run_trials(&(0..500).collect::<Vec<u64>>(), &quiet, |i| {
-                    Mc.trial(&sc, &design, sc.mc.seed, i)
+                    Mc.trial(run, sc.mc.seed, i)
                 })
                 .expect("mc")
             })

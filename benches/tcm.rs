@@ -23,10 +23,7 @@ fn benches(c: &mut Criterion) {
     let d =
         design::run_with(&sc, &eph, launch, arrival, design::Scope::MonteCarlo).expect("design");
     let trials: Vec<u64> = (0..5000).collect();
-    let quiet = ProgressOptions {
-        enabled: false,
-        label: String::new(),
-    };
+    let quiet = ProgressOptions::default();
     c.bench_function("tcm_mc_5000_samples_with_lincov", |b| {
         b.iter(|| mc::run(&sc, &d, black_box(&trials), &quiet).expect("mc"))
     });

@@ -41,10 +41,7 @@ fn benches(c: &mut Criterion) {
         })
     });
 
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("pool");
+    let pool = marsnet_stats::thread_pool(1).expect("pool");
     c.bench_function("target_sweep_default_1_thread", |b| {
         b.iter(|| pool.install(|| marsnet_probes::sweep::run(&models, &sc.sweep).expect("sweep")))
     });

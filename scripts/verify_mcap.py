@@ -44,6 +44,27 @@ def same(a: float, b: float) -> bool:
     return (math.isnan(a) and math.isnan(b)) or a == b
 
 
+def num(s: str) -> float:
+    """A CSV cell as a number; an empty cell is NaN."""
+    return float(s) if s != "" else float("nan")
+
+
+def read_rows(d: Path, name: str, expected: int) -> list:
+    """The rows of the CSV table d/name, which must number `expected` (summary.json's count)."""
+    rows = list(csv.DictReader(open(d / name)))
+    if len(rows) != expected:
+        fail(f"{d}/{name} has {len(rows)} rows, summary says {expected}")
+    return rows
+
+
+def one_per_row(path: Path, decoded: dict, topic: str, rows: list, what: str) -> list:
+    """The (log_time, message) pairs on `topic`, which must be one per row of `rows` (`what`)."""
+    msgs = decoded.get(topic, [])
+    if len(msgs) != len(rows):
+        fail(f"{path}: {len(msgs)} {topic} messages for {len(rows)} {what}")
+    return msgs
+
+
 def check_dir(d: Path) -> str:
     summary = json.loads((d / "summary.json").read_text())
     config = (d / "config.toml").read_bytes()
@@ -132,12 +153,8 @@ def check_tcm_mc(d: Path, path: Path, summary: dict, decoded: dict) -> None:
     """/tcm/sample and /tcm/bplane/<tcm> against samples.csv and summary.json, exactly."""
     res = summary["results"]
     ctx = res["context"]
-    rows = list(csv.DictReader(open(d / "samples.csv")))
-    if len(rows) != res["samples"]:
-        fail(f"{d}/samples.csv has {len(rows)} rows, summary says {res['samples']}")
-    samples = decoded.get("/tcm/sample", [])
-    if len(samples) != len(rows):
-        fail(f"{path}: {len(samples)} /tcm/sample messages for {len(rows)} samples")
+    rows = read_rows(d, "samples.csv", res["samples"])
+    samples = one_per_row(path, decoded, "/tcm/sample", rows, "samples")
     for (t, m), row in zip(samples, rows):
         if m.sample != int(row["sample"]) or t != m.sample * 1_000_000_000:
             fail(f"{path}: /tcm/sample {m.sample} out of step with samples.csv row {row['sample']}")
@@ -145,9 +162,7 @@ def check_tcm_mc(d: Path, path: Path, summary: dict, decoded: dict) -> None:
             fail(f"{path}: sample {m.sample} total dV {m.total_dv_m_s!r} vs csv {row['total_dv_m_s']!r}")
     for name in ctx["names"]:
         p = prefix(name)
-        msgs = decoded.get(f"/tcm/bplane/{p}", [])
-        if len(msgs) != len(rows):
-            fail(f"{path}: {len(msgs)} /tcm/bplane/{p} messages for {len(rows)} samples")
+        msgs = one_per_row(path, decoded, f"/tcm/bplane/{p}", rows, "samples")
         for (_, m), row in zip(msgs, rows):
             want_br = ctx["aimpoint_b_r_km"] + float(row[f"{p}_db_r_km"])
             want_bt = ctx["aimpoint_b_t_km"] + float(row[f"{p}_db_t_km"])
@@ -174,7 +189,6 @@ def check_link_design(d: Path, path: Path, summary: dict, decoded: dict) -> None
         if want not in ids:
             fail(f"{path}: /link/scene has no entity {want}")
     rows = list(csv.DictReader(open(d / "links.csv")))
-    num = lambda s: float(s) if s != "" else float("nan")
     t0 = min(float(r["t_since_entry_s"]) for r in rows)
     receivers = {}
     for kind in ["orbiter", "flyby", "station"]:
@@ -213,13 +227,8 @@ def check_link_mc(d: Path, path: Path, summary: dict, decoded: dict) -> None:
     Hyndman & Fan type 7) with the beards and thresholds of summary.json."""
     import numpy as np
     res = summary["results"]
-    rows = list(csv.DictReader(open(d / "cases.csv")))
-    num = lambda s: float(s) if s != "" else float("nan")
-    if len(rows) != res["cases"]:
-        fail(f"{d}/cases.csv has {len(rows)} rows, summary says {res['cases']}")
-    recs = decoded.get("/link/case", [])
-    if len(recs) != len(rows):
-        fail(f"{path}: {len(recs)} /link/case messages for {len(rows)} cases")
+    rows = read_rows(d, "cases.csv", res["cases"])
+    recs = one_per_row(path, decoded, "/link/case", rows, "cases")
     for (_, m), row in zip(recs, rows):
         if m.case != int(row["case"]) or m.parachute_s != float(row["parachute_s"]) \
                 or m.touchdown_s != float(row["touchdown_s"]):
@@ -234,12 +243,11 @@ def check_link_mc(d: Path, path: Path, summary: dict, decoded: dict) -> None:
             for f in ["p1_dbm", "p50_dbm", "p99_dbm", "worst_dbm"]:
                 if not same(getattr(m, f), num(row[f])):
                     fail(f"{path}: {asset} t = {row['t_since_entry_s']} {f} differs from traces.csv")
-    slug = lambda n: "".join(c.lower() for c in n if c.isascii() and c.isalnum())
     beard = res["beard_db"]
     events = ["entry", "parachute", "lander_separation", "td_plus_1min", "td_plus_5min"]
     for asset, thr in res["thresholds_dbm"].items():
         for k, e in enumerate(events):
-            vals = [num(r[f"{slug(asset)}_rx_{e}_dbm"]) for r in rows]
+            vals = [num(r[f"{prefix(asset)}_rx_{e}_dbm"]) for r in rows]
             vals = [-300.0 if math.isnan(v) else v for v in vals]
             p1 = float(np.percentile(vals, 1.0))
             b = beard["wpa"] if k < 2 else beard["helix"]
@@ -252,19 +260,14 @@ def check_link_mc(d: Path, path: Path, summary: dict, decoded: dict) -> None:
 def check_mc(d: Path, path: Path, summary: dict, decoded: dict) -> None:
     res = summary["results"]
     probes = [s["probe"] for s in res["nominal_network"]]
-    rows = list(csv.DictReader(open(d / "trials.csv")))
-    if len(rows) != res["trials"]:
-        fail(f"{d}/trials.csv has {len(rows)} rows, summary says {res['trials']}")
+    rows = read_rows(d, "trials.csv", res["trials"])
     ok = [r for r in rows if r["status"] == "ok"]
     if len(ok) != res["counts"]["ok"]:
         fail(f"ok trials: csv {len(ok)} vs summary {res['counts']['ok']}")
-    trials = decoded["/target/trial"]
+    trials = one_per_row(path, decoded, "/target/trial", rows, "trials")
     fixes = decoded["/target/landing_site"]
-    if len(trials) != len(rows):
-        fail(f"{path}: {len(trials)} /target/trial messages for {len(rows)} trials")
     if len(fixes) != len(ok) * len(probes):
         fail(f"{path}: {len(fixes)} landing sites for {len(ok)} ok trials x {len(probes)} probes")
-    num = lambda s: float(s) if s != "" else float("nan")
     for (t, m), row in zip(trials, rows):
         if m.trial != int(row["trial"]) or t != m.trial * 1_000_000_000 or m.status != row["status"]:
             fail(f"{path}: trial record {m.trial} out of step with trials.csv row {row['trial']}")

@@ -2,88 +2,64 @@
 
 mod common;
 
-use common::{marsnet, text};
+use common::{marsnet, marsnet_fails, text, write};
+
+/// The number of entries in `dir`.
+fn entries(dir: &std::path::Path) -> usize {
+    std::fs::read_dir(dir).expect("ls").count()
+}
 
 #[test]
 fn cli_malformed_scenario_exits_2_naming_file_line_and_key() {
     let tmp = tempfile::tempdir().expect("tempdir");
-    std::fs::write(
-        tmp.path().join("bad.toml"),
+    write(
+        tmp.path(),
+        "bad.toml",
         "[probe]\nbeta_kg_m2 = 10.0\nbeta_kgm2 = 12.0\n",
-    )
-    .expect("write");
-    let out = marsnet(
+    );
+    let err = marsnet_fails(
         &["target", "sweep", "--config", "bad.toml", "--out", "run"],
         tmp.path(),
-    );
-    let err = text(&out.stderr);
-    println!("{err}");
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("bad.toml") && err.contains("line 3") && err.contains("beta_kgm2"),
-        "{err}"
+        2,
+        &["bad.toml", "line 3", "beta_kgm2"],
     );
     assert!(
         err.contains("expected one of") && err.contains("beta_kg_m2"),
         "must list allowed keys: {err}"
     );
-    assert!(
-        !tmp.path().join("run").exists(),
-        "a failed run must leave no output"
-    );
-    assert_eq!(
-        std::fs::read_dir(tmp.path()).expect("ls").count(),
-        1,
-        "no staging left behind"
-    );
+    assert_eq!(entries(tmp.path()), 1, "no staging left behind");
 
-    std::fs::write(tmp.path().join("neg.toml"), "[probe]\n\nbeta_kg_m2 = -4\n").expect("write");
-    let out = marsnet(
-        &["target", "sweep", "--config", "neg.toml", "--out", "run"],
-        tmp.path(),
-    );
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("line 3") && err.contains("probe.beta_kg_m2") && err.contains("> 0"),
-        "{err}"
-    );
-
-    std::fs::write(tmp.path().join("syntax.toml"), "[probe\nbeta_kg_m2 = 1\n").expect("write");
-    let out = marsnet(&["target", "sweep", "--config", "syntax.toml"], tmp.path());
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("line 1"),
-        "{}",
-        text(&out.stderr)
-    );
-
-    let out = marsnet(
-        &["target", "sweep", "--set", "entry.speed_m_s=fast"],
-        tmp.path(),
-    );
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("--set entry.speed_m_s=fast"), "{err}");
-
-    let out = marsnet(&["target", "sweep", "--config", "missing.toml"], tmp.path());
-    assert_eq!(out.status.code(), Some(2));
-    assert!(text(&out.stderr).contains("missing.toml"));
-
-    let out = marsnet(
-        &["target", "sweep", "--set", "atmosphere.file=nope.csv"],
-        tmp.path(),
-    );
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("nope.csv"), "{err}");
+    write(tmp.path(), "neg.toml", "[probe]\n\nbeta_kg_m2 = -4\n");
+    write(tmp.path(), "syntax.toml", "[probe\nbeta_kg_m2 = 1\n");
+    // Each case: the arguments after `target sweep`, and what stderr must name.
+    let cases: [(&[&str], &[&str]); 5] = [
+        (
+            &["--config", "neg.toml", "--out", "run"],
+            &["line 3", "probe.beta_kg_m2", "> 0"],
+        ),
+        (&["--config", "syntax.toml"], &["line 1"]),
+        (
+            &["--set", "entry.speed_m_s=fast"],
+            &["--set entry.speed_m_s=fast"],
+        ),
+        (&["--config", "missing.toml"], &["missing.toml"]),
+        (&["--set", "atmosphere.file=nope.csv"], &["nope.csv"]),
+    ];
+    for (args, needles) in cases {
+        marsnet_fails(
+            &[&["target", "sweep"], args].concat(),
+            tmp.path(),
+            2,
+            needles,
+        );
+    }
 }
 
 #[test]
 fn cli_analysis_failure_exits_1_and_leaves_nothing() {
     // A grazing entry skips out: the central trajectory misses the planet.
     let tmp = tempfile::tempdir().expect("tempdir");
-    let out = marsnet(
+    marsnet_fails(
         &[
             "target",
             "sweep",
@@ -93,16 +69,10 @@ fn cli_analysis_failure_exits_1_and_leaves_nothing() {
             "run",
         ],
         tmp.path(),
+        1,
+        &["misses the planet"],
     );
-    let err = text(&out.stderr);
-    println!("{err}");
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("misses the planet"), "{err}");
-    assert_eq!(
-        std::fs::read_dir(tmp.path()).expect("ls").count(),
-        0,
-        "nothing written"
-    );
+    assert_eq!(entries(tmp.path()), 0, "nothing written");
 }
 
 #[test]
@@ -120,10 +90,11 @@ fn cli_scenarios_list_and_show() {
     assert!(out.status.success());
     let shown = text(&out.stdout);
     assert!(shown.contains("beta_kg_m2 = 10.0"), "{shown}");
-    let out = marsnet(&["scenarios", "show", "nope"], tmp.path());
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("cerberus-network"),
-        "must list what exists"
+    // Must list what exists.
+    marsnet_fails(
+        &["scenarios", "show", "nope"],
+        tmp.path(),
+        2,
+        &["cerberus-network"],
     );
 }

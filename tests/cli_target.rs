@@ -3,25 +3,21 @@
 
 mod common;
 
-use common::{assert_same_run, marsnet, marsnet_with, merge, summary, text};
+use common::{
+    assert_files, assert_run, assert_same_run, marsnet, marsnet_fails, marsnet_ok, marsnet_with,
+    merge, shards, summary, text,
+};
 
 #[test]
 fn cli_target_mc_three_shards_merged_equal_the_unsharded_run_file_by_file() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let base = ["-q", "target", "mc", "--trials", "30"];
     let whole = marsnet_with(&base, &["--out", "whole"], tmp.path());
-    for k in 1..=3 {
-        let dir = format!("s{k}");
-        marsnet_with(
-            &base,
-            &["--shard", &format!("{k}/3"), "--out", &dir],
-            tmp.path(),
-        );
-        for f in ["shard.json", "records.msgpack"] {
-            assert!(tmp.path().join(&dir).join(f).is_file(), "{dir} lacks {f}");
-        }
+    let dirs = shards(&base, 3, tmp.path());
+    for dir in &dirs {
+        assert_files(&tmp.path().join(dir), &["shard.json", "records.msgpack"]);
     }
-    let merged = merge(true, &["s1", "s2", "s3"], "merged", tmp.path());
+    let merged = merge(true, &dirs, "merged", tmp.path());
     let (w, m) = (tmp.path().join("whole"), tmp.path().join("merged"));
     let same = assert_same_run(&w, &m);
     assert_eq!(same.summary["results"]["trials"], 30);
@@ -57,41 +53,31 @@ fn cli_target_mc_three_shards_merged_equal_the_unsharded_run_file_by_file() {
     let last = bytes.len() - 1;
     bytes[last] ^= 1;
     std::fs::write(&rec, &bytes).expect("edit");
-    let edited = marsnet(&["merge", "s1", "s2", "s3", "--out", "m2"], tmp.path());
-    let err = text(&edited.stderr);
-    assert_eq!(edited.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("records.msgpack") && err.contains("hash"),
-        "{err}"
-    );
-    assert!(
-        !tmp.path().join("m2").exists(),
-        "a refused merge writes nothing"
+    // A refused merge writes nothing.
+    marsnet_fails(
+        &["merge", "s1", "s2", "s3", "--out", "m2"],
+        tmp.path(),
+        2,
+        &["records.msgpack", "hash"],
     );
 }
 
 #[test]
 fn cli_target_mc_decomposition_is_refused_for_a_shard() {
     let tmp = tempfile::tempdir().expect("tempdir");
-    let out = marsnet(
-        &[
-            "target",
-            "mc",
-            "--trials",
-            "4",
-            "--set",
-            "mc.decompose_trials=2",
-            "--shard",
-            "1/2",
-            "--out",
-            "s",
-        ],
-        tmp.path(),
-    );
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(err.contains("runs only unsharded"), "{err}");
-    assert!(!tmp.path().join("s").exists());
+    let args = [
+        "target",
+        "mc",
+        "--trials",
+        "4",
+        "--set",
+        "mc.decompose_trials=2",
+        "--shard",
+        "1/2",
+        "--out",
+        "s",
+    ];
+    marsnet_fails(&args, tmp.path(), 2, &["runs only unsharded"]);
 }
 
 #[test]
@@ -133,29 +119,8 @@ fn cli_target_sweep_reproduces_table1_and_writes_the_output_directory() {
     );
 
     let dir = tmp.path().join("run");
-    for f in [
-        "summary.json",
-        "config.toml",
-        "table1.csv",
-        "landing_sites.csv",
-    ] {
-        assert!(dir.join(f).is_file(), "missing {f}");
-    }
-    let summary = summary(&dir);
-    for k in [
-        "marsnet_version",
-        "command",
-        "scenario",
-        "config_sha256",
-        "seed",
-        "threads",
-        "wall_s",
-        "results",
-    ] {
-        assert!(summary.get(k).is_some(), "summary.json lacks {k}");
-    }
-    assert_eq!(summary["command"], "target sweep");
-    assert_eq!(summary["scenario"], "cerberus-network");
+    let files = ["table1.csv", "landing_sites.csv"];
+    let summary = assert_run(&dir, "target sweep", "cerberus-network", &files);
     let rows = summary["results"]["rows"].as_array().expect("rows");
     assert_eq!(rows.len(), 12, "12 distinct cases of Table 1");
     for k in [
@@ -176,7 +141,7 @@ fn cli_target_sweep_reproduces_table1_and_writes_the_output_directory() {
     assert_eq!(csv.lines().count(), 13);
 
     // The resolved config reproduces the run: feed it back with --config.
-    let again = marsnet(
+    marsnet_ok(
         &[
             "-q",
             "target",
@@ -188,7 +153,6 @@ fn cli_target_sweep_reproduces_table1_and_writes_the_output_directory() {
         ],
         tmp.path(),
     );
-    assert!(again.status.success(), "{}", text(&again.stderr));
     let a = std::fs::read_to_string(dir.join("table1.csv")).expect("csv");
     let b = std::fs::read_to_string(tmp.path().join("run2/table1.csv")).expect("csv");
     assert_eq!(a, b, "resolved config.toml must reproduce the run");
@@ -196,18 +160,16 @@ fn cli_target_sweep_reproduces_table1_and_writes_the_output_directory() {
     assert_eq!(s2["config_sha256"], summary["config_sha256"]);
 
     // A second run into the same directory is refused without --force (exit 2), allowed with it.
-    let refused = marsnet(&["-q", "target", "sweep", "--out", "run"], tmp.path());
-    assert_eq!(refused.status.code(), Some(2));
-    assert!(
-        text(&refused.stderr).contains("--force"),
-        "{}",
-        text(&refused.stderr)
+    marsnet_fails(
+        &["-q", "target", "sweep", "--out", "run"],
+        tmp.path(),
+        2,
+        &["--force"],
     );
-    let forced = marsnet(
+    marsnet_ok(
         &["-q", "target", "sweep", "--out", "run", "--force"],
         tmp.path(),
     );
-    assert!(forced.status.success());
 }
 
 #[test]
@@ -227,7 +189,7 @@ fn cli_atmosphere_file_relative_to_the_scenario_file() {
         "[atmosphere]\nfile = \"exp.csv\"\nformat = \"csv\"\n[sweep]\nspeeds_cm_s = [10.0]\nseparations_days = []\n",
     )
     .expect("write");
-    let out = marsnet(
+    marsnet_ok(
         &[
             "-q",
             "target",
@@ -239,7 +201,6 @@ fn cli_atmosphere_file_relative_to_the_scenario_file() {
         ],
         tmp.path(),
     );
-    assert!(out.status.success(), "{}", text(&out.stderr));
     let cfg = std::fs::read_to_string(tmp.path().join("run/config.toml")).expect("config");
     let abs = sub.join("exp.csv");
     assert!(
@@ -249,7 +210,7 @@ fn cli_atmosphere_file_relative_to_the_scenario_file() {
     // The resolved config runs from another directory.
     let other = tempfile::tempdir().expect("tempdir");
     let cfg_path = tmp.path().join("run/config.toml");
-    let again = marsnet(
+    marsnet_ok(
         &[
             "-q",
             "target",
@@ -261,22 +222,19 @@ fn cli_atmosphere_file_relative_to_the_scenario_file() {
         ],
         other.path(),
     );
-    assert!(again.status.success(), "{}", text(&again.stderr));
 }
 
 #[test]
 fn cli_target_design_writes_table2_and_is_identical_for_1_and_2_threads() {
     let tmp = tempfile::tempdir().expect("tempdir");
-    let one = marsnet(
+    let one = marsnet_ok(
         &["-q", "--threads", "1", "target", "design", "--out", "t1"],
         tmp.path(),
     );
-    assert!(one.status.success(), "{}", text(&one.stderr));
-    let two = marsnet(
+    let two = marsnet_ok(
         &["-q", "--threads", "2", "target", "design", "--out", "t2"],
         tmp.path(),
     );
-    assert!(two.status.success(), "{}", text(&two.stderr));
     let stdout = text(&one.stdout);
     println!("{stdout}");
     assert!(
@@ -299,8 +257,12 @@ fn cli_target_design_writes_table2_and_is_identical_for_1_and_2_threads() {
         let b = std::fs::read(tmp.path().join("t2").join(f)).expect("file");
         assert_eq!(a, b, "{f} differs between 1 and 2 threads");
     }
-    let s = summary(&tmp.path().join("t1"));
-    assert_eq!(s["command"], "target design");
+    let s = assert_run(
+        &tmp.path().join("t1"),
+        "target design",
+        "cerberus-network",
+        &[],
+    );
     let r = &s["results"];
     for k in ["central_site", "vj_m_s", "pairs", "demo", "linearity"] {
         assert!(r.get(k).is_some(), "results lacks {k}");
@@ -337,7 +299,7 @@ fn cli_target_design_writes_table2_and_is_identical_for_1_and_2_threads() {
 #[test]
 fn cli_target_design_no_root_exits_1() {
     let tmp = tempfile::tempdir().expect("tempdir");
-    let out = marsnet(
+    marsnet_fails(
         &[
             "target",
             "design",
@@ -347,11 +309,9 @@ fn cli_target_design_no_root_exits_1() {
             "x",
         ],
         tmp.path(),
+        1,
+        &["does not reach 5 m/s"],
     );
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("does not reach 5 m/s"), "{err}");
-    assert!(!tmp.path().join("x").exists());
 }
 
 #[test]
@@ -359,11 +319,7 @@ fn cli_target_mc_four_shards_merged_equal_the_unsharded_run() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let base = ["-q", "target", "mc", "--trials", "20", "--seed", "7"];
     let whole = marsnet_with(&base, &["--out", "whole"], tmp.path());
-    for k in 1..=4 {
-        let (shard, dir) = (format!("{k}/4"), format!("s{k}"));
-        marsnet_with(&base, &["--shard", &shard, "--out", &dir], tmp.path());
-    }
-    let merged = merge(true, &["s1", "s2", "s3", "s4"], "merged", tmp.path());
+    let merged = merge(true, &shards(&base, 4, tmp.path()), "merged", tmp.path());
     let (a, b) = (
         summary(&tmp.path().join("whole")),
         summary(&tmp.path().join("merged")),
@@ -390,15 +346,16 @@ fn cli_target_mc_four_shards_merged_equal_the_unsharded_run() {
         "same table on stdout"
     );
     assert_eq!(a["results"]["trials"], 20);
-    for f in [
-        "run.mcap",
-        "plots/fig8_landing_sites.png",
-        "plots/fig8_landing_sites.svg",
-        "plots/hist_center_error.svg",
-        "plots/hist_shape_error.png",
-    ] {
-        assert!(tmp.path().join("whole").join(f).is_file(), "missing {f}");
-    }
+    assert_files(
+        &tmp.path().join("whole"),
+        &[
+            "run.mcap",
+            "plots/fig8_landing_sites.png",
+            "plots/fig8_landing_sites.svg",
+            "plots/hist_center_error.svg",
+            "plots/hist_shape_error.png",
+        ],
+    );
     for k in [
         "center_error_km",
         "shape_error_km",
@@ -414,37 +371,31 @@ fn cli_target_mc_four_shards_merged_equal_the_unsharded_run() {
     assert_eq!(a["seed"], 7);
 
     // Refusals: a shard missing, a shard of another seed.
-    let missing = marsnet(&["merge", "s1", "s2", "s3", "--out", "m2"], tmp.path());
-    assert_eq!(missing.status.code(), Some(2));
-    assert!(
-        text(&missing.stderr).contains("shard 4/4 is missing"),
-        "{}",
-        text(&missing.stderr)
+    marsnet_fails(
+        &["merge", "s1", "s2", "s3", "--out", "m2"],
+        tmp.path(),
+        2,
+        &["shard 4/4 is missing"],
     );
-    let other = marsnet(
+    marsnet_ok(
         &[
             "-q", "target", "mc", "--trials", "20", "--seed", "8", "--shard", "4/4", "--out", "o4",
         ],
         tmp.path(),
     );
-    assert!(other.status.success());
-    let mixed = marsnet(
+    let err = marsnet_fails(
         &["merge", "s1", "s2", "s3", "o4", "--out", "m3"],
         tmp.path(),
+        2,
+        &["different"],
     );
-    let err = text(&mixed.stderr);
-    assert_eq!(mixed.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("different") && (err.contains("seeds") || err.contains("scenarios")),
-        "{err}"
-    );
-    assert!(!tmp.path().join("m3").exists());
+    assert!(err.contains("seeds") || err.contains("scenarios"), "{err}");
 }
 
 #[test]
 fn cli_design_and_mc_inputs_are_validated_with_exit_2() {
     let tmp = tempfile::tempdir().expect("tempdir");
-    std::fs::write(tmp.path().join("nopairs.toml"), "[design]\npairs = []\n").expect("write");
+    common::write(tmp.path(), "nopairs.toml", "[design]\npairs = []\n");
     for (args, needle) in [
         (
             vec!["target", "design", "--config", "nopairs.toml"],
@@ -465,13 +416,10 @@ fn cli_design_and_mc_inputs_are_validated_with_exit_2() {
         (vec!["target", "mc", "--trials", "0"], "mc.trials"),
         (vec!["target", "mc", "--shard", "5/4"], "5/4"),
     ] {
-        let out = marsnet(&args, tmp.path());
-        let err = text(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: {err}");
+        marsnet_fails(&args, tmp.path(), 2, &[needle]);
     }
     // Without density dispersions an exponential nominal atmosphere is fine.
-    let out = marsnet(
+    marsnet_ok(
         &[
             "-q",
             "target",
@@ -487,5 +435,4 @@ fn cli_design_and_mc_inputs_are_validated_with_exit_2() {
         ],
         tmp.path(),
     );
-    assert!(out.status.success(), "{}", text(&out.stderr));
 }

@@ -8,12 +8,46 @@ use std::collections::HashMap;
 use std::path::Path;
 
 use foxglove::messages::{LocationFix, Log, SceneUpdate};
+use mcap::read::{attachment, metadata};
 use prost::Message as _;
 use prost_types::FileDescriptorSet;
 
 /// Run the binary, asserting success.
 fn marsnet(args: &[&str], cwd: &Path) {
     common::marsnet_ok(args, cwd);
+}
+
+/// An entry of the summary section's index of named records (metadata, attachments).
+trait IndexEntry {
+    /// The name of the record it points to.
+    fn record_name(&self) -> &str;
+}
+
+impl IndexEntry for mcap::records::MetadataIndex {
+    fn record_name(&self) -> &str {
+        &self.name
+    }
+}
+
+impl IndexEntry for mcap::records::AttachmentIndex {
+    fn record_name(&self) -> &str {
+        &self.name
+    }
+}
+
+/// The record called `name` in one of the summary section's indexes (`metadata_indexes`,
+/// `attachment_indexes`), read from the file's `bytes` with `read`.
+fn indexed<'b, I: IndexEntry, R>(
+    bytes: &'b [u8],
+    index: &[I],
+    name: &str,
+    read: impl Fn(&'b [u8], &I) -> mcap::McapResult<R>,
+) -> R {
+    let entry = index
+        .iter()
+        .find(|i| i.record_name() == name)
+        .unwrap_or_else(|| panic!("no record {name} in the summary's index"));
+    read(bytes, entry).unwrap_or_else(|e| panic!("reading {name}: {e}"))
 }
 
 /// Decode a flat protobuf message (scalars and strings only) by the field names of its schema:
@@ -163,24 +197,14 @@ fn mcap_target_mc_reads_back_with_crcs_and_matches_summary_and_csv() {
         .expect("summary")
         .expect("has a summary section");
     // Metadata and attachment.
-    let md = s
-        .metadata_indexes
-        .iter()
-        .find(|m| m.name == "marsnet.run")
-        .expect("marsnet.run metadata");
-    let md = mcap::read::metadata(&bytes, md).expect("reads metadata");
+    let md = indexed(&bytes, &s.metadata_indexes, "marsnet.run", metadata);
     assert_eq!(md.metadata["command"], "target mc");
     assert_eq!(md.metadata["seed"], summary["seed"].to_string());
     assert_eq!(
         md.metadata["config_sha256"],
         summary["config_sha256"].as_str().expect("hash")
     );
-    let att = s
-        .attachment_indexes
-        .iter()
-        .find(|a| a.name == "config.toml")
-        .expect("config attachment");
-    let att = mcap::read::attachment(&bytes, att).expect("reads attachment");
+    let att = indexed(&bytes, &s.attachment_indexes, "config.toml", attachment);
     assert_eq!(
         &att.data[..],
         &std::fs::read(tmp.path().join("a/config.toml")).expect("config")[..]

@@ -26,59 +26,72 @@ COMMAND = "python3 scripts/antennas/make_standins.py"
 
 
 # ---------------------------------------------------------------- InSight backshell WPA
+# The WPA stand-in's parameters, one group per feature of the pattern (each feature a function
+# below taking its group).
 WPA = dict(
-    cone_step_deg=5.0,
-    clock_step_deg=10.0,
-    # Broad main pattern B(cone) = peak - curvature * ((cone - peak_cone) / lobe_width)^2 (dB):
-    # wide enough to stay within ~8 dB of the peak out to the 135 deg field of view that
-    # Wallace et al. give ("can see everywhere except 'through' the heatshield").
-    peak_dbic=3.0,
-    peak_cone_deg=60.0,
-    curvature_db=9.0,
-    lobe_width_deg=80.0,
+    grid=dict(cone_step_deg=5.0, clock_step_deg=10.0),
+    # Broad main pattern B(cone) = peak - curvature * ((cone - peak_cone) / width)^2 (dB): wide
+    # enough to stay within ~8 dB of the peak out to the 135 deg field of view that Wallace et
+    # al. give ("can see everywhere except 'through' the heatshield").
+    lobe=dict(peak_dbic=3.0, peak_cone_deg=60.0, curvature_db=9.0, width_deg=80.0),
     # Chute-can (parachute canister) null on the backshell axis: Gaussian in cone, depth chosen
-    # so that G(0) = chute_null_dbic.
-    chute_null_dbic=-15.0,
-    chute_sigma_deg=6.0,
+    # so that G(0) = null_dbic.
+    chute=dict(null_dbic=-15.0, sigma_deg=6.0),
     # Heat-shield blockage: logistic blend to a floor, centred beyond the 135 deg field of view;
-    # G -> heat_floor_dbic beyond ~145 deg.
-    heat_floor_dbic=-25.0,
-    heat_center_deg=140.0,
-    heat_width_deg=2.5,
+    # G -> floor_dbic beyond ~145 deg.
+    heat=dict(floor_dbic=-25.0, center_deg=140.0, width_deg=2.5),
     # Mild clock ripple ripple_db * cos(2 clock) * sin(cone).
     ripple_db=0.3,
-    # Panel-edge lows near 45 deg cone: Gaussian in clock (FWHM ~15 deg) and cone.
-    edge_cone_deg=45.0,
-    edge_cone_sigma_deg=12.0,
-    edge_clock_fwhm_deg=15.0,
-    edges=((0.0, 4.0), (120.0, 5.0), (240.0, 15.0)),  # (clock deg, depth dB); 240 = mismatch
+    # Panel-edge lows near 45 deg cone: Gaussian in clock (FWHM ~15 deg) and cone; one
+    # (clock deg, depth dB) per edge, 240 = mismatch.
+    edges=dict(cone_deg=45.0, cone_sigma_deg=12.0, clock_fwhm_deg=15.0,
+               lows=((0.0, 4.0), (120.0, 5.0), (240.0, 15.0))),
 )
+
+
+def lobe_db(cone, peak_dbic, peak_cone_deg, curvature_db, width_deg):
+    """The broad main lobe B(cone), dBic."""
+    lobe = (cone - peak_cone_deg) / width_deg
+    return peak_dbic - curvature_db * lobe**2
+
+
+def edge_dips_db(cone, clock, cone_deg, cone_sigma_deg, clock_fwhm_deg, lows):
+    """The panel-edge lows, dB below the lobe: Gaussian in clock about each edge, times a
+    Gaussian in cone times sin(cone)/sin(edge cone) (1 at the edge cone, 0 at the poles)."""
+    sigma_clock = clock_fwhm_deg / (2.0 * np.sqrt(2.0 * np.log(2.0)))
+    cone_w = (
+        np.exp(-0.5 * ((cone - cone_deg) / cone_sigma_deg) ** 2)
+        * np.sin(np.radians(cone))
+        / np.sin(np.radians(cone_deg))
+    )
+    dips = np.zeros_like(cone + clock)
+    for centre, depth in lows:
+        d = (clock - centre + 180.0) % 360.0 - 180.0  # wrapped clock offset
+        dips = dips + depth * cone_w * np.exp(-0.5 * (d / sigma_clock) ** 2)
+    return dips
+
+
+def chute_null_db(cone, lobe, null_dbic, sigma_deg):
+    """The chute-can null, dB below the lobe: its depth makes the total at cone 0 null_dbic
+    (the ripple is ~0 there)."""
+    depth = lobe_db(0.0, **lobe) - null_dbic
+    return depth * np.exp(-0.5 * (cone / sigma_deg) ** 2)
+
+
+def heat_shield_blend(cone, upper, floor_dbic, center_deg, width_deg):
+    """`upper` blended logistically into the heat-shield floor, dBic."""
+    w = 1.0 / (1.0 + np.exp(-(cone - center_deg) / width_deg))
+    return (1.0 - w) * upper + w * floor_dbic
 
 
 def wpa_gain(cone, clock, p=WPA):
     """G(cone, clock) in dBic of the WPA stand-in (arrays in degrees)."""
-    lobe = (cone - p["peak_cone_deg"]) / p["lobe_width_deg"]
-    base = p["peak_dbic"] - p["curvature_db"] * lobe**2
     # sin(cone) keeps the poles (cone 0 and 180) single-valued.
     ripple = p["ripple_db"] * np.cos(np.radians(2.0 * clock)) * np.sin(np.radians(cone))
-    sigma_clock = p["edge_clock_fwhm_deg"] / (2.0 * np.sqrt(2.0 * np.log(2.0)))
-    # Gaussian in cone times sin(cone)/sin(edge cone): 1 at the edge cone, 0 at the poles.
-    cone_w = (
-        np.exp(-0.5 * ((cone - p["edge_cone_deg"]) / p["edge_cone_sigma_deg"]) ** 2)
-        * np.sin(np.radians(cone))
-        / np.sin(np.radians(p["edge_cone_deg"]))
-    )
-    dips = np.zeros_like(cone + clock)
-    for centre, depth in p["edges"]:
-        d = (clock - centre + 180.0) % 360.0 - 180.0  # wrapped clock offset
-        dips = dips + depth * cone_w * np.exp(-0.5 * (d / sigma_clock) ** 2)
-    # Chute-can null depth so that the total at cone 0 is chute_null_dbic (ripple ~0 there).
-    base0 = p["peak_dbic"] - p["curvature_db"] * (p["peak_cone_deg"] / p["lobe_width_deg"]) ** 2
-    chute_depth = base0 - p["chute_null_dbic"]
-    chute = chute_depth * np.exp(-0.5 * (cone / p["chute_sigma_deg"]) ** 2)
-    upper = base + ripple - dips - chute
-    w = 1.0 / (1.0 + np.exp(-(cone - p["heat_center_deg"]) / p["heat_width_deg"]))
-    return (1.0 - w) * upper + w * p["heat_floor_dbic"]
+    dips = edge_dips_db(cone, clock, **p["edges"])
+    chute = chute_null_db(cone, p["lobe"], **p["chute"])
+    upper = lobe_db(cone, **p["lobe"]) + ripple - dips - chute
+    return heat_shield_blend(cone, upper, **p["heat"])
 
 
 # ---------------------------------------------------------------- axisymmetric helices / loop
@@ -149,9 +162,9 @@ def main(out_dir):
     os.makedirs(out_dir, exist_ok=True)
 
     # WPA, long format.
-    p = WPA
-    cones = np.arange(0.0, 180.0 + 1e-9, p["cone_step_deg"])
-    clocks = np.arange(0.0, 360.0 - 1e-9, p["clock_step_deg"])
+    grid, lobe, heat, edge = WPA["grid"], WPA["lobe"], WPA["heat"], WPA["edges"]
+    cones = np.arange(0.0, 180.0 + 1e-9, grid["cone_step_deg"])
+    clocks = np.arange(0.0, 360.0 - 1e-9, grid["clock_step_deg"])
     cc, kk = np.meshgrid(cones, clocks, indexing="ij")
     g = wpa_gain(cc, kk)
     rows = [
@@ -159,8 +172,8 @@ def main(out_dir):
         for i, c in enumerate(cones)
         for j, k in enumerate(clocks)
     ]
-    edges = ", ".join(f"clock {c:g} deg: {d:g} dB" for c, d in p["edges"])
-    null_from = p["heat_center_deg"] + 2.0 * p["heat_width_deg"]
+    edges = ", ".join(f"clock {c:g} deg: {d:g} dB" for c, d in edge["lows"])
+    null_from = heat["center_deg"] + 2.0 * heat["width_deg"]
     write(
         os.path.join(out_dir, "wpa_insight_standin.csv"),
         [
@@ -168,13 +181,13 @@ def main(out_dir):
             "Cone from the backshell axis (0 = parachute-can direction, 180 = through the heat shield);",
             "clock about that axis from the antenna-frame reference (arbitrary for this stand-in).",
             *stand_in_note("wpa_insight_standin.csv"),
-            f"Shape: broad lobe {p['peak_dbic']:g} - {p['curvature_db']:g} ((cone - {p['peak_cone_deg']:g}) / "
-            f"{p['lobe_width_deg']:g})^2 dBic, chute-can null {p['chute_null_dbic']:g} dBic at cone 0,",
-            f"heat-shield null: logistic blend centred at {p['heat_center_deg']:g} deg (width "
-            f"{p['heat_width_deg']:g} deg) to a {p['heat_floor_dbic']:g} dBic floor "
+            f"Shape: broad lobe {lobe['peak_dbic']:g} - {lobe['curvature_db']:g} ((cone - {lobe['peak_cone_deg']:g}) / "
+            f"{lobe['width_deg']:g})^2 dBic, chute-can null {WPA['chute']['null_dbic']:g} dBic at cone 0,",
+            f"heat-shield null: logistic blend centred at {heat['center_deg']:g} deg (width "
+            f"{heat['width_deg']:g} deg) to a {heat['floor_dbic']:g} dBic floor "
             f"(<= {np.ceil(10.0 * g[cones >= null_from].max()) / 10.0:.1f} dBic from {null_from:g} deg on),",
-            f"panel-edge lows at cone {p['edge_cone_deg']:g} deg ({edges}; 240 = mismatch null).",
-            f"Grid: cone 0..180 every {p['cone_step_deg']:g} deg x clock 0..350 every {p['clock_step_deg']:g} deg.",
+            f"panel-edge lows at cone {edge['cone_deg']:g} deg ({edges}; 240 = mismatch null).",
+            f"Grid: cone 0..180 every {grid['cone_step_deg']:g} deg x clock 0..350 every {grid['clock_step_deg']:g} deg.",
         ],
         "cone_deg,clock_deg,gain_dbic",
         rows,

@@ -1,8 +1,9 @@
-//! What the CLI tests share: running the built `marsnet` binary in a folder, and comparing two
-//! run folders (a run against its shards merged, or against another thread count) file by
-//! file: summary.json `results` and identity keys, config.toml, every CSV and `.f32` table
-//! byte for byte, every run.mcap message (argv in the metadata record aside) and the list of
-//! plots.
+//! What the CLI tests share: running the built `marsnet` binary in a folder (to succeed, as
+//! shards, or to fail with an exit code and message and no output), checking a run folder
+//! (its files, summary.json's header), and comparing two run folders (a run against its
+//! shards merged, or against another thread count) file by file: summary.json `results` and
+//! identity keys, config.toml, every CSV and `.f32` table byte for byte, every run.mcap
+//! message (argv in the metadata record aside) and the list of plots.
 //!
 //! Each test file that uses it declares `mod common;`; not every file uses every helper.
 #![allow(dead_code)]
@@ -36,13 +37,67 @@ pub fn marsnet_with(base: &[&str], extra: &[&str], cwd: &Path) -> Output {
     marsnet_ok(&[base, extra].concat(), cwd)
 }
 
+/// Run the binary expecting it to fail with exit `code`: its stderr (printed, and returned for
+/// the caller's own checks) must hold each of `needles`, and a `--out` folder that was not
+/// there before must not be there after (a failed run leaves no output).
+pub fn marsnet_fails(args: &[&str], cwd: &Path, code: i32, needles: &[&str]) -> String {
+    let out_dir = args
+        .iter()
+        .position(|a| *a == "--out")
+        .and_then(|i| args.get(i + 1))
+        .map(|o| cwd.join(o))
+        .filter(|d| !d.exists());
+    let out = marsnet(args, cwd);
+    let err = text(&out.stderr);
+    println!("marsnet {args:?}: exit {:?}\n{err}", out.status.code());
+    assert_eq!(out.status.code(), Some(code), "marsnet {args:?}: {err}");
+    for needle in needles {
+        assert!(
+            err.contains(needle),
+            "marsnet {args:?}: stderr lacks {needle:?}: {err}"
+        );
+    }
+    if let Some(d) = out_dir {
+        assert!(
+            !d.exists(),
+            "marsnet {args:?} failed but left {}",
+            d.display()
+        );
+    }
+    err
+}
+
+/// Run `base` as `n` shards, `--shard k/n --out sk` for k = 1..=n, each asserted to succeed;
+/// returns the shard folders' names.
+pub fn shards(base: &[&str], n: usize, cwd: &Path) -> Vec<String> {
+    (1..=n)
+        .map(|k| {
+            let dir = format!("s{k}");
+            marsnet_with(base, &["--shard", &format!("{k}/{n}"), "--out", &dir], cwd);
+            dir
+        })
+        .collect()
+}
+
 /// `marsnet [-q] merge DIRS… --out OUT`, asserted to succeed.
-pub fn merge(quiet: bool, dirs: &[&str], out: &str, cwd: &Path) -> Output {
+pub fn merge<S: AsRef<str>>(quiet: bool, dirs: &[S], out: &str, cwd: &Path) -> Output {
     let mut args: Vec<&str> = if quiet { vec!["-q"] } else { Vec::new() };
     args.push("merge");
-    args.extend(dirs);
+    args.extend(dirs.iter().map(AsRef::as_ref));
     args.extend(["--out", out]);
     marsnet_ok(&args, cwd)
+}
+
+/// Write `contents` to the file `name` in `dir`.
+pub fn write(dir: &Path, name: &str, contents: &str) {
+    std::fs::write(dir.join(name), contents).unwrap_or_else(|e| panic!("write {name}: {e}"));
+}
+
+/// Assert that each of `names` (paths relative to `dir`) is a file.
+pub fn assert_files(dir: &Path, names: &[&str]) {
+    for f in names {
+        assert!(dir.join(f).is_file(), "{}: missing {f}", dir.display());
+    }
 }
 
 /// Bytes as text (lossy).
@@ -54,6 +109,63 @@ pub fn text(b: &[u8]) -> String {
 pub fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(dir.join("summary.json")).expect("summary.json"))
         .expect("json")
+}
+
+/// Assert that each of `keys` of the JSON object `v` is a number (`path` names `v` in the
+/// messages).
+pub fn assert_numbers(v: &serde_json::Value, path: &str, keys: &[&str]) {
+    for k in keys {
+        assert!(v[k].is_f64(), "{path}.{k}: {} in {v}", v[k]);
+    }
+}
+
+/// Assert that `dir` holds a run of `command` on `scenario`: summary.json (its header as
+/// [`assert_summary_header`] checks it), config.toml and each of `files`; returns the summary.
+pub fn assert_run(dir: &Path, command: &str, scenario: &str, files: &[&str]) -> serde_json::Value {
+    assert_files(dir, &["summary.json", "config.toml"]);
+    assert_files(dir, files);
+    let s = summary(dir);
+    assert_summary_header(&s, command, scenario);
+    s
+}
+
+/// Assert the header of a summary.json, the contract of every command: `marsnet_version` (this
+/// build's), `command` and `scenario` as given, `config_sha256` (64 lower-case hex digits),
+/// `seed` (a number, or null), `threads` (at least 1), `wall_s` (not negative) and the
+/// `results` object.
+pub fn assert_summary_header(s: &serde_json::Value, command: &str, scenario: &str) {
+    assert_eq!(
+        s["marsnet_version"],
+        marsnet_engine::VERSION,
+        "marsnet_version"
+    );
+    assert_eq!(s["command"], command, "command");
+    assert_eq!(s["scenario"], scenario, "scenario");
+    let sha = s["config_sha256"].as_str().unwrap_or_default();
+    assert!(
+        sha.len() == 64
+            && sha
+                .bytes()
+                .all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b)),
+        "config_sha256: {}",
+        s["config_sha256"]
+    );
+    assert!(
+        s.get("seed").is_some_and(|v| v.is_null() || v.is_u64()),
+        "seed: {:?}",
+        s.get("seed")
+    );
+    assert!(
+        s["threads"].as_u64().is_some_and(|n| n >= 1),
+        "threads: {}",
+        s["threads"]
+    );
+    assert!(
+        s["wall_s"].as_f64().is_some_and(|t| t >= 0.0),
+        "wall_s: {}",
+        s["wall_s"]
+    );
+    assert!(s["results"].is_object(), "results: {}", s["results"]);
 }
 
 /// One run.mcap message: channel topic, schema name, log and publish time, payload.

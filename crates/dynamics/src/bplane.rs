@@ -141,13 +141,7 @@ pub fn bplane(mu: f64, x: &Vector6<f64>, pole: &Vector3<f64>) -> Result<BPlane, 
     let q_hat = h_hat.cross(&p_hat);
     let s_hat = p_hat / e + (1.0 - 1.0 / (e * e)).sqrt() * q_hat;
 
-    let sxn = s_hat.cross(pole);
-    let sxn_norm = sxn.norm();
-    if sxn_norm <= 1e-12 * pole.norm() {
-        return Err(BPlaneError::PoleAlongAsymptote);
-    }
-    let t_hat = sxn / sxn_norm;
-    let r_hat = s_hat.cross(&t_hat);
+    let (t_hat, r_hat) = axes(&s_hat, pole)?;
     let b_mag = hn / vinf;
     let b_vec = b_mag * s_hat.cross(&h_hat);
     let b_dot_t = b_vec.dot(&t_hat);
@@ -173,6 +167,59 @@ pub fn bplane(mu: f64, x: &Vector6<f64>, pole: &Vector3<f64>) -> Result<BPlane, 
         a_m: a,
         periapsis_radius_m: -a * (e - 1.0),
     })
+}
+
+/// The B-plane axes of an incoming asymptote `s_hat` (unit) against the reference pole `pole`
+/// (need not be unit): T̂ = Ŝ × N̂/|Ŝ × N̂|, R̂ = Ŝ × T̂, returned as (T̂, R̂).
+///
+/// # Errors
+/// [`BPlaneError::PoleAlongAsymptote`] when |Ŝ × N̂| ≤ 1e-12 |N̂|.
+pub fn axes(
+    s_hat: &Vector3<f64>,
+    pole: &Vector3<f64>,
+) -> Result<(Vector3<f64>, Vector3<f64>), BPlaneError> {
+    let sxn = s_hat.cross(pole);
+    let sxn_norm = sxn.norm();
+    if sxn_norm <= 1e-12 * pole.norm() {
+        return Err(BPlaneError::PoleAlongAsymptote);
+    }
+    let t_hat = sxn / sxn_norm;
+    Ok((t_hat, s_hat.cross(&t_hat)))
+}
+
+/// The hyperbola of an incoming asymptote Ŝ, a B vector and v∞ (the inverse of [`bplane`]):
+/// |a| = μ/v∞², e = √(1 + (B/|a|)²), ĥ = B̂ × Ŝ, P̂ = Ŝ/e − √(1 − 1/e²) ĥ × Ŝ, Q̂ = ĥ × P̂.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AsymptoteHyperbola {
+    /// |a| = μ/v∞², m.
+    pub a_abs_m: f64,
+    /// Eccentricity (> 1).
+    pub e: f64,
+    /// Orbit normal ĥ.
+    pub h_hat: Vector3<f64>,
+    /// Periapsis direction P̂ (unit to rounding).
+    pub p_hat: Vector3<f64>,
+    /// Q̂ = ĥ × P̂.
+    pub q_hat: Vector3<f64>,
+}
+
+impl AsymptoteHyperbola {
+    /// The hyperbola of `s_hat` (unit), `b_vec_m` (|B| > 0, ⟂ Ŝ) and `vinf_m_s` about a body
+    /// of gravitational parameter `mu`. The caller checks the inputs' domain.
+    pub fn new(mu: f64, s_hat: &Vector3<f64>, b_vec_m: &Vector3<f64>, vinf_m_s: f64) -> Self {
+        let b = b_vec_m.norm();
+        let h_hat = (b_vec_m / b).cross(s_hat).normalize();
+        let a = mu / (vinf_m_s * vinf_m_s);
+        let e = (1.0 + (b / a).powi(2)).sqrt();
+        let p_hat = s_hat / e - (1.0 - 1.0 / (e * e)).sqrt() * h_hat.cross(s_hat);
+        Self {
+            a_abs_m: a,
+            e,
+            h_hat,
+            p_hat,
+            q_hat: h_hat.cross(&p_hat),
+        }
+    }
 }
 
 /// Entry flight-path angle γ_E (rad, ≤ 0, inbound) at radius `r_entry_m` of a hyperbola with
@@ -253,12 +300,13 @@ pub fn inbound_state_at_radius(
             b_max_m: b_imp,
         });
     }
-    let s = s_hat.normalize();
-    let h_hat = (b_vec_m / b).cross(&s).normalize();
-    let a = mu / (vinf_m_s * vinf_m_s);
-    let e = (1.0 + (b / a).powi(2)).sqrt();
-    let p_hat = s / e - (1.0 - 1.0 / (e * e)).sqrt() * h_hat.cross(&s);
-    let q_hat = h_hat.cross(&p_hat);
+    let AsymptoteHyperbola {
+        a_abs_m: a,
+        e,
+        p_hat,
+        q_hat,
+        ..
+    } = AsymptoteHyperbola::new(mu, &s_hat.normalize(), b_vec_m, vinf_m_s);
     let p = a * (e * e - 1.0);
     let nu = -((p / r_m - 1.0) / e).clamp(-1.0, 1.0).acos();
     let (sn, cn) = nu.sin_cos();

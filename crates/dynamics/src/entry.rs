@@ -3,12 +3,19 @@
 //!
 //! One type for every analysis that starts at the entry interface (`target`'s central entry,
 //! `link`'s EDL); [`EntryInterface::planet_relative`] is its one conversion to the SI
-//! [`PlanetRelative`] state the equations of motion take. A scenario whose `[entry]` table
-//! may leave keys out reads it with [`EntryInterface::deserialize_over`] its own defaults.
+//! [`PlanetRelative`] state the equations of motion take. [`EntryState`] adds the frame of the
+//! given velocity (InSight publishes an inertial entry velocity) and its conversion
+//! (v_F = v_I − ω × r at t = 0). A scenario whose `[entry]` table may leave keys out reads it
+//! with `deserialize_over` its own defaults.
 
-use serde::{Deserialize, Deserializer, Serialize};
+use std::fmt;
 
-use crate::frames::PlanetRelative;
+use serde::de::{self, MapAccess, Visitor};
+use serde::ser::SerializeStruct;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use crate::Body;
+use crate::frames::{CartesianState, PlanetRelative};
 
 /// The entry interface state, angles in degrees.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -43,16 +50,69 @@ impl EntryInterface {
     }
 }
 
-/// An entry table with every key optional (the keys and their order as [`EntryInterface`]).
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct PartialEntry {
-    altitude_m: Option<f64>,
-    lat_deg: Option<f64>,
-    lon_deg: Option<f64>,
-    speed_m_s: Option<f64>,
-    fpa_deg: Option<f64>,
-    heading_deg: Option<f64>,
+/// The keys of an `[entry]` table of [`EntryInterface`], in its serialisation order.
+const INTERFACE_KEYS: &[&str] = &[
+    "altitude_m",
+    "lat_deg",
+    "lon_deg",
+    "speed_m_s",
+    "fpa_deg",
+    "heading_deg",
+];
+
+/// The keys of an `[entry]` table of [`EntryState`], in its serialisation order.
+const STATE_KEYS: &[&str] = &[
+    "lat_deg",
+    "lon_deg",
+    "altitude_m",
+    "speed_m_s",
+    "fpa_deg",
+    "heading_deg",
+    "velocity_frame",
+];
+
+/// Reads an entry table key by key over defaults: the six keys of [`EntryInterface`] and, when
+/// `frame` is given (an [`EntryState`]), `velocity_frame`. Unknown keys are errors naming the
+/// allowed ones.
+struct EntryVisitor {
+    interface: EntryInterface,
+    frame: Option<VelocityFrame>,
+}
+
+impl<'de> Visitor<'de> for EntryVisitor {
+    type Value = (EntryInterface, Option<VelocityFrame>);
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an entry interface table")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(mut self, mut map: A) -> Result<Self::Value, A::Error> {
+        let e = &mut self.interface;
+        while let Some(key) = map.next_key::<String>()? {
+            let slot = match key.as_str() {
+                "altitude_m" => &mut e.altitude_m,
+                "lat_deg" => &mut e.lat_deg,
+                "lon_deg" => &mut e.lon_deg,
+                "speed_m_s" => &mut e.speed_m_s,
+                "fpa_deg" => &mut e.fpa_deg,
+                "heading_deg" => &mut e.heading_deg,
+                "velocity_frame" if self.frame.is_some() => {
+                    self.frame = Some(map.next_value()?);
+                    continue;
+                }
+                other => {
+                    let allowed = if self.frame.is_some() {
+                        STATE_KEYS
+                    } else {
+                        INTERFACE_KEYS
+                    };
+                    return Err(de::Error::unknown_field(other, allowed));
+                }
+            };
+            *slot = map.next_value()?;
+        }
+        Ok((self.interface, self.frame))
+    }
 }
 
 impl EntryInterface {
@@ -65,14 +125,89 @@ impl EntryInterface {
         deserializer: D,
         defaults: &EntryInterface,
     ) -> Result<Self, D::Error> {
-        let p = PartialEntry::deserialize(deserializer)?;
+        let visitor = EntryVisitor {
+            interface: *defaults,
+            frame: None,
+        };
+        let (interface, _) = deserializer.deserialize_map(visitor)?;
+        Ok(interface)
+    }
+}
+
+/// The frame in which the entry speed, flight-path angle and heading are given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum VelocityFrame {
+    /// Inertial velocity (as published for InSight: 5.5 km/s, −12°).
+    Inertial,
+    /// Velocity relative to the rotating planet.
+    PlanetRelative,
+}
+
+/// An entry interface state whose velocity may be given inertial or planet-relative (t = 0,
+/// when the inertial and planet-fixed axes coincide). TOML: the keys of [`EntryInterface`] and
+/// `velocity_frame`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EntryState {
+    /// Position, and the velocity in `velocity_frame`.
+    pub interface: EntryInterface,
+    /// Frame of speed, flight-path angle and heading.
+    pub velocity_frame: VelocityFrame,
+}
+
+impl EntryState {
+    /// Read an entry table in which every key is optional: a missing key takes its value from
+    /// `defaults` (unknown keys are errors).
+    ///
+    /// # Errors
+    /// The deserializer's error for a malformed table or an unknown key.
+    pub fn deserialize_over<'de, D: Deserializer<'de>>(
+        deserializer: D,
+        defaults: &EntryState,
+    ) -> Result<Self, D::Error> {
+        let visitor = EntryVisitor {
+            interface: defaults.interface,
+            frame: Some(defaults.velocity_frame),
+        };
+        let (interface, frame) = deserializer.deserialize_map(visitor)?;
         Ok(Self {
-            altitude_m: p.altitude_m.unwrap_or(defaults.altitude_m),
-            lat_deg: p.lat_deg.unwrap_or(defaults.lat_deg),
-            lon_deg: p.lon_deg.unwrap_or(defaults.lon_deg),
-            speed_m_s: p.speed_m_s.unwrap_or(defaults.speed_m_s),
-            fpa_deg: p.fpa_deg.unwrap_or(defaults.fpa_deg),
-            heading_deg: p.heading_deg.unwrap_or(defaults.heading_deg),
+            interface,
+            velocity_frame: frame.unwrap_or(defaults.velocity_frame),
         })
+    }
+
+    /// The planet-relative entry state (velocity relative to the rotating planet).
+    pub fn planet_relative(&self, body: &Body) -> PlanetRelative {
+        let given = self.interface.planet_relative();
+        match self.velocity_frame {
+            VelocityFrame::PlanetRelative => given,
+            VelocityFrame::Inertial => {
+                // At t = 0 the inertial and planet-fixed axes coincide: v_F = v_I − ω × r.
+                let (r, v_i) = given.to_fixed(body);
+                let v_f = v_i - body.omega_vector().cross(&r);
+                PlanetRelative::from_fixed(body, &r, &v_f)
+            }
+        }
+    }
+
+    /// The inertial Cartesian state at entry (t = 0).
+    pub fn inertial_state(&self, body: &Body) -> CartesianState {
+        self.planet_relative(body).to_inertial(body, 0.0)
+    }
+}
+
+/// Flat, in the order of [`STATE_KEYS`] (the keys of the `[entry]` table).
+impl Serialize for EntryState {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let e = &self.interface;
+        let mut t = s.serialize_struct("EntryState", STATE_KEYS.len())?;
+        t.serialize_field("lat_deg", &e.lat_deg)?;
+        t.serialize_field("lon_deg", &e.lon_deg)?;
+        t.serialize_field("altitude_m", &e.altitude_m)?;
+        t.serialize_field("speed_m_s", &e.speed_m_s)?;
+        t.serialize_field("fpa_deg", &e.fpa_deg)?;
+        t.serialize_field("heading_deg", &e.heading_deg)?;
+        t.serialize_field("velocity_frame", &self.velocity_frame)?;
+        t.end()
     }
 }

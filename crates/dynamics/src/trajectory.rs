@@ -204,14 +204,3 @@ pub fn fly_to_surface_with(
         }
     }
 }
-
-/// [`fly_to_surface_with`] without an observer.
-pub fn fly_to_surface(
-    eom: &CartesianEom<'_>,
-    t0_s: f64,
-    x0: CartesianState,
-    t_limit_s: f64,
-    tol: &Tolerances,
-) -> Result<Landing, TrajectoryError> {
-    fly_to_surface_with(eom, t0_s, x0, t_limit_s, tol, |_| {})
-}

@@ -10,7 +10,10 @@
 
 mod common;
 
-use common::{De421Row as Row, RowError, de421_reference as load, row_error, seconds_per_call};
+use common::{
+    De421Row as Row, Largest, TABLE_BODIES, Worst, de421_reference as load, seconds_per_call,
+    worst_by_body,
+};
 
 use marsnet_dynamics::ephemeris::frames::{
     ecliptic_to_icrf, ecliptic_to_icrf_iau2006, icrf_to_ecliptic, icrf_to_ecliptic_iau2006,
@@ -33,14 +36,6 @@ const POSITION_TOL_M: f64 = 150e3;
 /// and is small beside TCM sizes (tens of cm/s and more).
 const VELOCITY_TOL_M_S: f64 = 0.02;
 
-#[derive(Default)]
-struct Worst {
-    dr_m: f64,
-    dr_jd: f64,
-    dv_m_s: f64,
-    dv_jd: f64,
-}
-
 fn compare(rows: &[Row], body: Body, rotate: impl Fn(&Vector3<f64>) -> Vector3<f64>) -> Worst {
     let eph = Vsop87Ephemeris::new();
     let mut w = Worst::default();
@@ -50,16 +45,7 @@ fn compare(rows: &[Row], body: Body, rotate: impl Fn(&Vector3<f64>) -> Vector3<f
             .expect("VSOP87 state");
         let r = rotate(&Vector3::new(s[0], s[1], s[2]));
         let v = rotate(&Vector3::new(s[3], s[4], s[5]));
-        let dr = (r - row.r_m).norm();
-        let dv = (v - row.v_m_s).norm();
-        if dr > w.dr_m {
-            w.dr_m = dr;
-            w.dr_jd = row.jd_tdb;
-        }
-        if dv > w.dv_m_s {
-            w.dv_m_s = dv;
-            w.dv_jd = row.jd_tdb;
-        }
+        w.add(row, r, v);
     }
     w
 }
@@ -83,49 +69,40 @@ fn table_is_complete() {
 #[test]
 fn vsop87_positions_and_velocities_match_de421() {
     let rows = load();
-    let eph = Vsop87Ephemeris::new();
-    let mut worst_dr: (f64, f64, Body) = (0.0, 0.0, Body::Sun);
-    let mut worst_dv: (f64, f64, Body) = (0.0, 0.0, Body::Sun);
-    println!(
-        "{:>12} {:>6} {:>12} {:>10}",
-        "jd_tdb", "body", "|dr| km", "|dv| m/s"
-    );
-    for row in &rows {
-        let RowError {
-            r_m: r,
-            dr_m: dr,
-            dv_m_s: dv,
-            ..
-        } = row_error(&eph, row);
-        println!(
+    let header = "      jd_tdb   body      |dr| km   |dv| m/s";
+    let worst = worst_by_body(&Vsop87Ephemeris::new(), &rows, header, |row, e| {
+        format!(
             "{:>12.3} {:>6} {:>12.3} {:>10.5}   expected r = {:.6e} km  got {:.6e} km",
             row.jd_tdb,
             row.body.name(),
-            dr / 1e3,
-            dv,
+            e.dr_m / 1e3,
+            e.dv_m_s,
             row.r_m.norm() / 1e3,
-            r.norm() / 1e3
-        );
-        if dr > worst_dr.0 {
-            worst_dr = (dr, row.jd_tdb, row.body);
-        }
-        if dv > worst_dv.0 {
-            worst_dv = (dv, row.jd_tdb, row.body);
-        }
-    }
+            e.r_m.norm() / 1e3
+        )
+    });
+    // The worst of either body, of position or of velocity.
+    let over_bodies = |of: fn(&Worst) -> &Largest| {
+        TABLE_BODIES
+            .into_iter()
+            .zip(worst.iter().map(of))
+            .max_by(|a, b| a.1.diff.total_cmp(&b.1.diff))
+            .expect("two bodies")
+    };
+    let (dr_body, dr) = over_bodies(|w| &w.r);
+    let (dv_body, dv) = over_bodies(|w| &w.v);
     println!(
-        "worst |dr| = {:.3} km ({} at JD {:.3}), tolerance {} km",
-        worst_dr.0 / 1e3,
-        worst_dr.2,
-        worst_dr.1,
+        "worst |dr| = {:.3} km ({dr_body} at JD {:.3}), tolerance {} km",
+        dr.diff / 1e3,
+        dr.jd,
         POSITION_TOL_M / 1e3
     );
     println!(
-        "worst |dv| = {:.5} m/s ({} at JD {:.3}), tolerance {} m/s",
-        worst_dv.0, worst_dv.2, worst_dv.1, VELOCITY_TOL_M_S
+        "worst |dv| = {:.5} m/s ({dv_body} at JD {:.3}), tolerance {} m/s",
+        dv.diff, dv.jd, VELOCITY_TOL_M_S
     );
-    assert!(worst_dr.0 < POSITION_TOL_M, "position tolerance exceeded");
-    assert!(worst_dv.0 < VELOCITY_TOL_M_S, "velocity tolerance exceeded");
+    assert!(dr.diff < POSITION_TOL_M, "position tolerance exceeded");
+    assert!(dv.diff < VELOCITY_TOL_M_S, "velocity tolerance exceeded");
 }
 
 #[test]
@@ -139,17 +116,17 @@ fn published_vsop87_rotation_beats_plain_obliquity() {
         println!(
             "{body}: VSOP87→FK5 worst |dr| {:.3} km (JD {:.3}), |dv| {:.5} m/s (JD {:.3}); \
              IAU 2006 Rx(ε) worst |dr| {:.3} km (JD {:.3}), |dv| {:.5} m/s (JD {:.3})",
-            a.dr_m / 1e3,
-            a.dr_jd,
-            a.dv_m_s,
-            a.dv_jd,
-            b.dr_m / 1e3,
-            b.dr_jd,
-            b.dv_m_s,
-            b.dv_jd
+            a.r.diff / 1e3,
+            a.r.jd,
+            a.v.diff,
+            a.v.jd,
+            b.r.diff / 1e3,
+            b.r.jd,
+            b.v.diff,
+            b.v.jd
         );
         assert!(
-            a.dr_m <= b.dr_m,
+            a.r.diff <= b.r.diff,
             "{body}: the published rotation should be at least as good"
         );
     }

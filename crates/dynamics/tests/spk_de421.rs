@@ -24,7 +24,7 @@
 mod common;
 
 use common::{
-    RowError, de421_kernel as kernel, de421_reference as load, row_error, seconds_per_call,
+    TABLE_BODIES, de421_kernel as kernel, de421_reference as load, seconds_per_call, worst_by_body,
 };
 
 use std::path::Path;
@@ -44,19 +44,6 @@ const VELOCITY_TOL_M_S: f64 = 1e-10;
 
 fn open(path: &Path) -> SpkEphemeris {
     SpkEphemeris::open(path).unwrap_or_else(|e| panic!("cannot open {}: {e}", path.display()))
-}
-
-/// Worst difference for one body: (|dr| m, |dv| m/s, JD of each, and the vectors there).
-#[derive(Default)]
-struct Worst {
-    dr_m: f64,
-    dr_jd: f64,
-    dr_expected: Vector3<f64>,
-    dr_got: Vector3<f64>,
-    dv_m_s: f64,
-    dv_jd: f64,
-    dv_expected: Vector3<f64>,
-    dv_got: Vector3<f64>,
 }
 
 /// Measured (release build, x86-64, `de421.bsp` from skyfield-data 7.0.0) over the 44 epochs:
@@ -89,72 +76,43 @@ fn de421_bsp_matches_reference_table() {
     let eph = open(&path);
     let rows = load();
     assert!(rows.len() >= 80, "{} rows", rows.len());
-    let mut worst = [Worst::default(), Worst::default()];
-    println!(
-        "{:>12} {:>6} {:>12} {:>12}",
-        "jd_tdb", "body", "|dr| mm", "|dv| m/s"
-    );
-    for row in &rows {
-        let RowError {
-            r_m: r,
-            v_m_s: v,
-            dr_m: dr,
-            dv_m_s: dv,
-        } = row_error(&eph, row);
-        println!(
+    let header = "      jd_tdb   body      |dr| mm     |dv| m/s";
+    let worst = worst_by_body(&eph, &rows, header, |row, e| {
+        format!(
             "{:>12.3} {:>6} {:>12.4} {:>12.3e}",
             row.jd_tdb,
             row.body.name(),
-            dr * 1e3,
-            dv
-        );
-        let w = &mut worst[usize::from(row.body == Body::Mars)];
-        if dr >= w.dr_m {
-            (w.dr_m, w.dr_jd, w.dr_expected, w.dr_got) = (dr, row.jd_tdb, row.r_m, r);
-        }
-        if dv >= w.dv_m_s {
-            (w.dv_m_s, w.dv_jd, w.dv_expected, w.dv_got) = (dv, row.jd_tdb, row.v_m_s, v);
-        }
-    }
-    for (body, w) in [Body::Earth, Body::Mars].into_iter().zip(&worst) {
+            e.dr_m * 1e3,
+            e.dv_m_s
+        )
+    });
+    for (body, w) in TABLE_BODIES.into_iter().zip(&worst) {
         println!(
-            "{body}: worst |dr| = {:.4} mm at JD {:.3}\n  expected r = [{:.6}, {:.6}, {:.6}] m\n  \
-             got        r = [{:.6}, {:.6}, {:.6}] m",
-            w.dr_m * 1e3,
-            w.dr_jd,
-            w.dr_expected.x,
-            w.dr_expected.y,
-            w.dr_expected.z,
-            w.dr_got.x,
-            w.dr_got.y,
-            w.dr_got.z
+            "{body}: worst |dr| = {:.4} mm at JD {:.3}\n{}",
+            w.r.diff * 1e3,
+            w.r.jd,
+            w.r.vectors("r", "m", 6)
         );
         println!(
-            "{body}: worst |dv| = {:.3e} m/s at JD {:.3}\n  expected v = [{:.12}, {:.12}, {:.12}] \
-             m/s\n  got        v = [{:.12}, {:.12}, {:.12}] m/s",
-            w.dv_m_s,
-            w.dv_jd,
-            w.dv_expected.x,
-            w.dv_expected.y,
-            w.dv_expected.z,
-            w.dv_got.x,
-            w.dv_got.y,
-            w.dv_got.z
+            "{body}: worst |dv| = {:.3e} m/s at JD {:.3}\n{}",
+            w.v.diff,
+            w.v.jd,
+            w.v.vectors("v", "m/s", 12)
         );
     }
     println!("tolerances: {POSITION_TOL_M} m, {VELOCITY_TOL_M_S} m/s");
-    for (body, w) in [Body::Earth, Body::Mars].into_iter().zip(&worst) {
+    for (body, w) in TABLE_BODIES.into_iter().zip(&worst) {
         assert!(
-            w.dr_m < POSITION_TOL_M,
+            w.r.diff < POSITION_TOL_M,
             "{body}: position differs by {} m at JD {}",
-            w.dr_m,
-            w.dr_jd
+            w.r.diff,
+            w.r.jd
         );
         assert!(
-            w.dv_m_s < VELOCITY_TOL_M_S,
+            w.v.diff < VELOCITY_TOL_M_S,
             "{body}: velocity differs by {} m/s at JD {}",
-            w.dv_m_s,
-            w.dv_jd
+            w.v.diff,
+            w.v.jd
         );
     }
 }

@@ -7,14 +7,14 @@
 //! scenario (embedded | --config FILE) ← --set K=V ← --trials/--seed
 //!   │ marsnet_scenario::load          (typed, validated, resolved config.toml)
 //!   ▼
-//! Study::design(scenario)             once: what every trial shares
+//! Study::design(context)              once: what every trial shares
 //!   ▼
-//! Study::trial(design, seed, index)   for the indices of --shard K/N, on rayon, each from its
+//! Study::trial(run, seed, index)      for the indices of --shard K/N, on rayon, each from its
 //!   │                                 own stream (seed, index); results in index order
 //!   ▼
-//! Study::results(design, records)     typed results: everything a user sees as a result
+//! Study::results(run, records)        typed results: everything a user sees as a result
 //!   ▼
-//! Study::write(…, Outputs)            CSV tables, run.mcap topics, plots (sinks of typed data)
+//! Study::write(done, Outputs)         CSV tables, run.mcap topics, plots (sinks of typed data)
 //!   ▼
 //! engine: config.toml, summary.json (header + results), run.mcap header/metadata/attachment,
 //!         shard.json + records.msgpack for a shard; the staged folder is committed, then
@@ -39,6 +39,7 @@
 //! and a results type, and one `impl Study`; the binary adds a subcommand that calls [`run`]
 //! with it and a `merge` arm. See `tests/toy_drop.rs` for a complete analysis in one file.
 
+mod compute;
 mod error;
 mod manifest;
 mod merge;
@@ -48,6 +49,7 @@ mod request;
 mod run;
 mod study;
 
+pub use compute::{Computed, compute, plan};
 pub use error::{EngineError, StudyError};
 pub use manifest::{MANIFEST_FILE, ShardManifest, read_manifest};
 pub use merge::merge;
@@ -55,7 +57,7 @@ pub use outputs::Outputs;
 pub use records::RECORDS_FILE;
 pub use request::{RunRequest, ScenarioChoice, Ui};
 pub use run::{Finished, run};
-pub use study::{Context, Plan, Study, StudyInfo, TrialKeys, shard_suffix};
+pub use study::{Context, Done, Plan, Run, Study, StudyInfo, TrialKeys};
 
 /// The marsnet version written into every output (the workspace version).
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -13,12 +13,13 @@ use marsnet_output::{OutputDir, sha256_hex};
 use marsnet_scenario::{Origin, Source, load};
 use marsnet_stats::Shard;
 
+use crate::compute::plan;
 use crate::error::EngineError;
 use crate::manifest::{ShardManifest, read_manifest};
 use crate::records;
 use crate::request::Ui;
-use crate::run::{Finished, Staged, commit};
-use crate::study::{Context, Study};
+use crate::run::{Finished, Staged, commit, study_error};
+use crate::study::{Context, Done, Run, Study};
 
 fn read(dir: &Path, name: &str) -> Result<Vec<u8>, EngineError> {
     std::fs::read(dir.join(name)).map_err(|e| EngineError::Shard {
@@ -151,7 +152,7 @@ pub fn merge<S: Study>(
     ui: &Ui,
 ) -> Result<Finished, EngineError> {
     let started = Instant::now();
-    let info = study.info();
+    let info = S::INFO;
     let command = info.name();
     let shards: Vec<(PathBuf, ShardManifest)> = dirs
         .iter()
@@ -183,7 +184,7 @@ pub fn merge<S: Study>(
     };
     let loaded = load::<S::Scenario>(&source, &[])?;
     let sc = &loaded.scenario;
-    match study.plan(sc) {
+    match plan::<S>(sc).map_err(study_error(&info))? {
         Some(p) if p.trials == first.total_trials && p.seed == first.seed => {}
         _ => {
             return Err(EngineError::Shard {
@@ -194,21 +195,24 @@ pub fn merge<S: Study>(
     }
     let out_dir = OutputDir::create(out, force)?;
     let ctx = Context {
+        scenario: sc,
+        scenario_name: &loaded.name,
         shard: Shard::whole(),
         progress: !ui.quiet,
     };
-    let err = |source| EngineError::Study {
-        command: command.clone(),
-        source,
+    let err = study_error(&info);
+    let design = study.design(&ctx).map_err(&err)?;
+    let run = Run::<S> {
+        scenario: sc,
+        design: &design,
     };
-    let design = study.design(sc, &ctx).map_err(err)?;
     let records: Vec<S::Record> = all.into_iter().map(|(_, r)| r).collect();
-    let results = study.results(sc, &design, &records).map_err(err)?;
+    let results = study.results(run, &records).map_err(err)?;
     ui.note(format!(
         "merged {} shards ({} {}) into {}",
         shards.len(),
         records.len(),
-        info.trials.map_or("trials", |k| k.label),
+        info.label(),
         out.display()
     ));
     commit(
@@ -221,10 +225,12 @@ pub fn merge<S: Study>(
             seed: Some(first.seed),
             started,
         },
-        sc,
-        &design,
-        &results,
-        &records,
+        Done {
+            scenario: sc,
+            design: &design,
+            records: &records,
+            results: &results,
+        },
         None,
     )
 }

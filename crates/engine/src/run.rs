@@ -6,14 +6,15 @@ use std::time::Instant;
 
 use marsnet_output::{McapLog, OutputDir, RunInfo, RunMetadata, sha256_hex};
 use marsnet_scenario::{Override, Source, embedded_for, load};
-use marsnet_stats::{Shard, run_trials};
+use marsnet_stats::Shard;
 
+use crate::compute::{compute, plan};
 use crate::error::EngineError;
 use crate::manifest::{MANIFEST_FILE, MANIFEST_FORMAT, ShardManifest};
 use crate::outputs::Outputs;
 use crate::records::{self, RECORDS_FILE};
 use crate::request::{RunRequest, ScenarioChoice, Ui};
-use crate::study::{Context, Study, StudyInfo};
+use crate::study::{Context, Done, Study, StudyInfo};
 
 /// A committed run.
 #[derive(Debug, Clone)]
@@ -69,7 +70,7 @@ fn source(info: &StudyInfo, choice: &ScenarioChoice) -> Result<Source, EngineErr
     })
 }
 
-fn study_error(info: &StudyInfo) -> impl Fn(crate::StudyError) -> EngineError + '_ {
+pub(crate) fn study_error(info: &StudyInfo) -> impl Fn(crate::StudyError) -> EngineError + '_ {
     move |source| EngineError::Study {
         command: info.name(),
         source,
@@ -83,10 +84,9 @@ fn study_error(info: &StudyInfo) -> impl Fn(crate::StudyError) -> EngineError + 
 /// [`EngineError`]; [`EngineError::is_input`] tells a bad input (exit 2) from a failed
 /// analysis (exit 1). Nothing is left at `--out` on failure.
 pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, EngineError> {
-    let info = study.info();
+    let info = S::INFO;
     let loaded = load::<S::Scenario>(&source(&info, &req.scenario)?, &overrides(&info, req)?)?;
-    let sc = &loaded.scenario;
-    let plan = study.plan(sc);
+    let plan = plan::<S>(&loaded.scenario).map_err(study_error(&info))?;
     let shard = req.shard.unwrap_or_else(Shard::whole);
     let out_path = req.out.clone().unwrap_or_else(|| {
         let base = format!("marsnet-out/{}-{}", info.command, info.subcommand);
@@ -96,46 +96,30 @@ pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, E
             PathBuf::from(format!("{base}-shard-{}-of-{}", shard.index, shard.count))
         }
     });
-    let indices = match plan {
-        Some(p) => {
-            let idx = shard.trials(p.trials);
-            if idx.is_empty() {
-                return Err(EngineError::Usage(format!(
-                    "shard {shard} of {} {} holds none",
-                    p.trials,
-                    info.trials.map_or("trials", |k| k.label)
-                )));
-            }
-            idx
-        }
-        None => Vec::new(),
-    };
+    if let Some(p) = plan
+        && shard.trials(p.trials).is_empty()
+    {
+        return Err(EngineError::Usage(format!(
+            "shard {shard} of {} {} holds none",
+            p.trials,
+            info.label()
+        )));
+    }
     let out = OutputDir::create(&out_path, req.force)?;
-    ui.note(study.announce(sc, &loaded.name, shard));
-    let started = Instant::now();
     let ctx = Context {
+        scenario: &loaded.scenario,
+        scenario_name: &loaded.name,
         shard,
         progress: !ui.quiet,
     };
-    let design = study.design(sc, &ctx).map_err(study_error(&info))?;
-    let records = match plan {
-        Some(p) => {
-            let label = info.trials.map_or("trials", |k| k.label);
-            run_trials(&indices, &ctx.progress(label), |i| {
-                study.trial(sc, &design, p.seed, i)
-            })
-            .map_err(study_error(&info))?
-        }
-        None => Vec::new(),
-    };
-    let results = study
-        .results(sc, &design, &records)
-        .map_err(study_error(&info))?;
-    let shard_part = match plan {
+    ui.note(study.announce(&ctx));
+    let started = Instant::now();
+    let c = compute(study, &ctx).map_err(study_error(&info))?;
+    let shard_part = match c.plan {
         Some(p) if shard != Shard::whole() => Some(ShardPart {
             shard,
             total: p.trials,
-            indices: &indices,
+            indices: &c.indices,
         }),
         _ => None,
     };
@@ -146,13 +130,15 @@ pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, E
             command: info.name(),
             scenario: loaded.name.clone(),
             config: loaded.resolved_toml.as_bytes(),
-            seed: plan.map(|p| p.seed),
+            seed: c.plan.map(|p| p.seed),
             started,
         },
-        sc,
-        &design,
-        &results,
-        &records,
+        Done {
+            scenario: &loaded.scenario,
+            design: &c.design,
+            records: &c.records,
+            results: &c.results,
+        },
         shard_part,
     )
 }
@@ -179,10 +165,7 @@ pub(crate) struct ShardPart<'a> {
 pub(crate) fn commit<S: Study>(
     study: &S,
     staged: Staged<'_>,
-    sc: &S::Scenario,
-    design: &S::Design,
-    results: &S::Results,
-    records: &[S::Record],
+    done: Done<'_, S>,
     shard: Option<ShardPart<'_>>,
 ) -> Result<Finished, EngineError> {
     let Staged {
@@ -202,14 +185,14 @@ pub(crate) fn commit<S: Study>(
         config_sha256: config_sha256.clone(),
     };
     let mut log = McapLog::create(&out.path().join("run.mcap"), &meta, config)?;
+    let Done {
+        scenario: sc,
+        records,
+        results,
+        ..
+    } = done;
     study
-        .write(
-            sc,
-            design,
-            results,
-            records,
-            &mut Outputs::new(&out, &mut log),
-        )
+        .write(done, &mut Outputs::new(&out, &mut log))
         .map_err(|source| EngineError::Study {
             command: command.clone(),
             source,

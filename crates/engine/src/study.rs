@@ -9,15 +9,21 @@ use crate::error::StudyError;
 use crate::outputs::Outputs;
 
 /// The scenario keys behind the Monte Carlo flags of a study (`--trials N` is `count_key=N`).
+/// The last part of the count key is the paper's word for a trial (`mc.samples`: `samples`),
+/// used in messages and progress bars.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct TrialKeys {
-    /// The paper's word for a trial, used in messages and progress bars: `trials`, `samples`,
-    /// `cases`.
-    pub label: &'static str,
     /// Scenario key holding the number of trials, e.g. `mc.trials`.
     pub count_key: &'static str,
     /// Scenario key holding the seed, e.g. `mc.seed`.
     pub seed_key: &'static str,
+}
+
+impl TrialKeys {
+    /// The paper's word for a trial: the last part of the count key.
+    pub fn label(&self) -> &'static str {
+        self.count_key.rsplit('.').next().unwrap_or(self.count_key)
+    }
 }
 
 /// How a study is named and driven.
@@ -32,13 +38,45 @@ pub struct StudyInfo {
 }
 
 impl StudyInfo {
+    /// A study without trials (a design run).
+    pub const fn design(command: &'static str, subcommand: &'static str) -> Self {
+        Self {
+            command,
+            subcommand,
+            trials: None,
+        }
+    }
+
+    /// A Monte Carlo study whose trial count and seed are the scenario keys `count_key` and
+    /// `seed_key` (e.g. `mc.samples`, `mc.seed`).
+    pub const fn monte_carlo(
+        command: &'static str,
+        subcommand: &'static str,
+        count_key: &'static str,
+        seed_key: &'static str,
+    ) -> Self {
+        Self {
+            command,
+            subcommand,
+            trials: Some(TrialKeys {
+                count_key,
+                seed_key,
+            }),
+        }
+    }
+
     /// `command subcommand`, e.g. `target mc`: what summary.json and the manifests call it.
     pub fn name(&self) -> String {
         format!("{} {}", self.command, self.subcommand)
     }
+
+    /// The paper's word for a trial (`trials` for a study without any).
+    pub fn label(&self) -> &'static str {
+        self.trials.map_or("trials", |k| k.label())
+    }
 }
 
-/// The trials a scenario asks for.
+/// The trials a scenario asks for (read by the engine from the keys of [`TrialKeys`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Plan {
     /// Number of trials of the whole (unsharded) run.
@@ -47,16 +85,30 @@ pub struct Plan {
     pub seed: u64,
 }
 
-/// What the driver tells a study's design step.
+/// What the driver tells a study before its trials: the scenario and how it is being run.
 #[derive(Debug, Clone)]
-pub struct Context {
+pub struct Context<'a, Sc> {
+    /// The scenario.
+    pub scenario: &'a Sc,
+    /// The scenario's name (an embedded name or the file's path), for messages.
+    pub scenario_name: &'a str,
     /// The shard this run computes (`1/1` for an unsharded run and a merge).
     pub shard: Shard,
     /// Whether progress bars may be drawn (they are drawn only on a terminal).
     pub progress: bool,
 }
 
-impl Context {
+impl<'a, Sc> Context<'a, Sc> {
+    /// An unsharded run of `scenario` without progress bars (benchmarks, tests, trades).
+    pub fn quiet(scenario: &'a Sc) -> Self {
+        Self {
+            scenario,
+            scenario_name: "",
+            shard: Shard::whole(),
+            progress: false,
+        }
+    }
+
     /// Progress options for a loop labelled `label`.
     pub fn progress(&self, label: &str) -> ProgressOptions {
         ProgressOptions {
@@ -69,23 +121,64 @@ impl Context {
     pub fn is_sharded(&self) -> bool {
         self.shard != Shard::whole()
     }
-}
 
-/// The ` (shard K/N)` that a study's announce line carries for one shard of several; empty for
-/// an unsharded run.
-pub fn shard_suffix(shard: Shard) -> String {
-    if shard == Shard::whole() {
-        String::new()
-    } else {
-        format!(" (shard {shard})")
+    /// The ` (shard K/N)` that an announce line carries for one shard of several; empty for an
+    /// unsharded run.
+    pub fn shard_suffix(&self) -> String {
+        if self.is_sharded() {
+            format!(" (shard {})", self.shard)
+        } else {
+            String::new()
+        }
     }
 }
+
+/// A designed run: the scenario and what its trials share. Handed to [`Study::trial`] and
+/// [`Study::results`].
+pub struct Run<'a, S: Study + ?Sized> {
+    /// The scenario.
+    pub scenario: &'a S::Scenario,
+    /// The design ([`Study::design`]).
+    pub design: &'a S::Design,
+}
+
+impl<S: Study + ?Sized> Clone for Run<'_, S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S: Study + ?Sized> Copy for Run<'_, S> {}
+
+/// A finished run, handed to [`Study::write`]: the designed run, its records in index order
+/// and its results.
+pub struct Done<'a, S: Study + ?Sized> {
+    /// The scenario.
+    pub scenario: &'a S::Scenario,
+    /// The design.
+    pub design: &'a S::Design,
+    /// The records of every trial, in index order (empty for a study without trials).
+    pub records: &'a [S::Record],
+    /// The results.
+    pub results: &'a S::Results,
+}
+
+impl<S: Study + ?Sized> Clone for Done<'_, S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S: Study + ?Sized> Copy for Done<'_, S> {}
 
 /// An analysis: a scenario in, typed results and files out. The engine owns everything else
 /// (scenario loading, `--set`, the output folder, trials, seeds, shards, merge, progress,
 /// summary.json and run.mcap headers).
 ///
-/// A design study (no trials) returns `None` from [`Study::plan`] and uses `()` as its record.
+/// A study with trials names the scenario keys of its trial count and seed in
+/// [`StudyInfo::trials`]; the engine reads them, applies `--trials`/`--seed` to them and runs
+/// [`Study::trial`] for the indices of the shard. A design study (no trials) leaves `trial` to
+/// its default and uses `()` as its record.
 pub trait Study: Sync {
     /// The scenario (TOML with units in the key names).
     type Scenario: DeserializeOwned + Serialize + Validate + Sync;
@@ -97,32 +190,30 @@ pub trait Study: Sync {
     type Results: Serialize;
 
     /// Name and flags.
-    fn info(&self) -> StudyInfo;
-
-    /// The trials the scenario asks for; `None` for a study without trials.
-    fn plan(&self, scenario: &Self::Scenario) -> Option<Plan>;
+    const INFO: StudyInfo;
 
     /// One line on stderr before the run starts (what is about to be computed).
-    fn announce(&self, scenario: &Self::Scenario, scenario_name: &str, shard: Shard) -> String;
+    fn announce(&self, ctx: &Context<'_, Self::Scenario>) -> String;
 
     /// Compute what the trials share (a nominal, a design, a setup).
     ///
     /// # Errors
     /// [`StudyError::Input`] for a scenario the analysis cannot take, otherwise
     /// [`StudyError::Analysis`].
-    fn design(&self, scenario: &Self::Scenario, ctx: &Context) -> Result<Self::Design, StudyError>;
+    fn design(&self, ctx: &Context<'_, Self::Scenario>) -> Result<Self::Design, StudyError>;
 
-    /// Trial `index`, drawing only from streams derived from `(seed, index)`.
+    /// Trial `index`, drawing only from streams derived from `(seed, index)`. The engine calls
+    /// it only for a study whose [`StudyInfo::trials`] is set; the default refuses.
     ///
     /// # Errors
     /// A failure that ends the run (the run reports the failing trial with the lowest index).
-    fn trial(
-        &self,
-        scenario: &Self::Scenario,
-        design: &Self::Design,
-        seed: u64,
-        index: u64,
-    ) -> Result<Self::Record, StudyError>;
+    fn trial(&self, run: Run<'_, Self>, seed: u64, index: u64) -> Result<Self::Record, StudyError> {
+        let _ = (run, seed);
+        Err(StudyError::analysis(
+            format!("trial {index}"),
+            format!("`{}` has no trials", Self::INFO.name()),
+        ))
+    }
 
     /// The results from the records, in index order (all of a run's, or one shard's).
     ///
@@ -130,8 +221,7 @@ pub trait Study: Sync {
     /// [`StudyError::Analysis`] when the statistics cannot be formed.
     fn results(
         &self,
-        scenario: &Self::Scenario,
-        design: &Self::Design,
+        run: Run<'_, Self>,
         records: &[Self::Record],
     ) -> Result<Self::Results, StudyError>;
 
@@ -142,12 +232,5 @@ pub trait Study: Sync {
     ///
     /// # Errors
     /// A file that cannot be written.
-    fn write(
-        &self,
-        scenario: &Self::Scenario,
-        design: &Self::Design,
-        results: &Self::Results,
-        records: &[Self::Record],
-        out: &mut Outputs<'_>,
-    ) -> Result<(), StudyError>;
+    fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError>;
 }

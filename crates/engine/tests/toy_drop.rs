@@ -6,13 +6,13 @@
 //! t = (v_t / g) · acosh(exp(g h / v_t²)) (integrate v = v_t tanh(g t / v_t)).
 
 use marsnet_engine::{
-    Context, Outputs, Plan, RunRequest, ScenarioChoice, Study, StudyError, StudyInfo, TrialKeys,
-    Ui, merge, run,
+    Context, Done, Outputs, Run, RunRequest, ScenarioChoice, Study, StudyError, StudyInfo, Ui,
+    merge, run,
 };
 use marsnet_output::CsvTable;
 use marsnet_output::scene::log_message;
 use marsnet_scenario::{Invalid, Validate, check};
-use marsnet_stats::{Shard, Summary, TrialStream};
+use marsnet_stats::{Summary, TrialStream};
 use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -87,30 +87,20 @@ impl Study for ToyDrop {
     type Record = Record;
     type Results = Results;
 
-    fn info(&self) -> StudyInfo {
-        StudyInfo {
-            command: "toy",
-            subcommand: "mc",
-            trials: Some(TrialKeys {
-                label: "drops",
-                count_key: "trials",
-                seed_key: "seed",
-            }),
-        }
+    const INFO: StudyInfo = StudyInfo::monte_carlo("toy", "mc", "trials", "seed");
+
+    fn announce(&self, ctx: &Context<'_, Drop>) -> String {
+        let (name, shard) = (ctx.scenario_name, ctx.shard);
+        format!(
+            "toy mc: {name}, {} drops, shard {shard}",
+            ctx.scenario.trials
+        )
     }
-    fn plan(&self, s: &Drop) -> Option<Plan> {
-        Some(Plan {
-            trials: s.trials,
-            seed: s.seed,
-        })
+    fn design(&self, ctx: &Context<'_, Drop>) -> Result<f64, StudyError> {
+        Ok(fall_time_s(ctx.scenario, ctx.scenario.cd))
     }
-    fn announce(&self, s: &Drop, name: &str, shard: Shard) -> String {
-        format!("toy mc: {name}, {} drops, shard {shard}", s.trials)
-    }
-    fn design(&self, s: &Drop, _: &Context) -> Result<f64, StudyError> {
-        Ok(fall_time_s(s, s.cd))
-    }
-    fn trial(&self, s: &Drop, _: &f64, seed: u64, i: u64) -> Result<Record, StudyError> {
+    fn trial(&self, run: Run<'_, Self>, seed: u64, i: u64) -> Result<Record, StudyError> {
+        let s = run.scenario;
         let cd = TrialStream::new(seed, i).normal(s.cd, s.cd_sigma).max(0.1);
         Ok(Record {
             trial: i,
@@ -118,10 +108,10 @@ impl Study for ToyDrop {
             fall_s: fall_time_s(s, cd),
         })
     }
-    fn results(&self, _: &Drop, nominal: &f64, r: &[Record]) -> Result<Results, StudyError> {
+    fn results(&self, run: Run<'_, Self>, r: &[Record]) -> Result<Results, StudyError> {
         let v: Vec<f64> = r.iter().map(|r| r.fall_s).collect();
         Ok(Results {
-            nominal_fall_s: *nominal,
+            nominal_fall_s: *run.design,
             fall_s: Summary::from_values(&v).map_err(|e| StudyError::analysis("stats", e))?,
         })
     }
@@ -131,16 +121,9 @@ impl Study for ToyDrop {
             r.fall_s.mean, r.fall_s.std_dev
         )
     }
-    fn write(
-        &self,
-        _: &Drop,
-        _: &f64,
-        _: &Results,
-        records: &[Record],
-        out: &mut Outputs<'_>,
-    ) -> Result<(), StudyError> {
+    fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {
         let mut t = CsvTable::new(["trial", "cd", "fall_s"]);
-        for r in records {
+        for r in done.records {
             t.push(vec![(r.trial as i64).into(), r.cd.into(), r.fall_s.into()]);
             let msg = log_message(r.trial * 1_000_000_000, true, format!("{}", r.fall_s));
             out.mcap()

@@ -286,42 +286,21 @@ pub fn run_with(
             key: "phasing.orbiter",
             name: sc.phasing.orbiter.clone(),
         })?;
-    let phasing = phasing_map(
-        &sc.phasing,
-        &orbiter.asset,
-        &tx,
+    let maps = MapInputs {
         ep,
-        &track,
-        sc.timeline.start_s,
-        sc.timeline.after_touchdown_s,
-    )?;
-    let flyby_cfg = sc
-        .flybys
+        track: &track,
+        approach: &approach,
+        tx: &tx,
+    };
+    let phasing = maps.phasing(sc, &orbiter.asset)?;
+    let template = results
         .iter()
-        .find(|f| f.name == sc.marco_map.flyby)
+        .find(|r| r.asset.name == sc.marco_map.flyby)
         .ok_or_else(|| DesignError::UnknownAsset {
             key: "marco_map.flyby",
             name: sc.marco_map.flyby.clone(),
         })?;
-    let template = results
-        .iter()
-        .find(|r| r.asset.name == flyby_cfg.name)
-        .map(|r| r.asset.clone())
-        .ok_or_else(|| DesignError::UnknownAsset {
-            key: "marco_map.flyby",
-            name: flyby_cfg.name.clone(),
-        })?;
-    let marco = marco_map(
-        &sc.marco_map,
-        flyby_cfg,
-        &template,
-        &tx,
-        ep,
-        &track,
-        &sc.timeline,
-        &approach,
-        &sc.transmitter.plasma,
-    )?;
+    let marco = maps.marco(sc, &template.asset)?;
     let roll_sweep = roll_sweep(sc, &track, &results, &tx)?;
     Ok(LinkDesign {
         roll_sweep,
@@ -342,6 +321,73 @@ pub fn run_with(
 }
 
 /// Minimum margin of `samples` over `[t0, t1]` outside the plasma window; None if occulted.
+/// What the design's two maps share: the epoch, the nominal track and approach, the
+/// transmitter.
+#[derive(Clone, Copy)]
+pub struct MapInputs<'a> {
+    /// Epoch and ephemeris.
+    pub ep: Epoch<'a>,
+    /// The nominal lander track.
+    pub track: &'a LanderTrack,
+    /// The lander's approach conic.
+    pub approach: &'a LanderApproach,
+    /// The lander's antennas.
+    pub tx: &'a Transmitter,
+}
+
+impl MapInputs<'_> {
+    /// The phasing map of `orbiter` over the scenario's timeline (Fig. 9).
+    ///
+    /// # Errors
+    /// [`DesignError::Relay`] when `orbiter` is not an orbiter or the geometry fails.
+    pub fn phasing(
+        &self,
+        sc: &LinkScenario,
+        orbiter: &RelayAsset,
+    ) -> Result<PhasingMap, DesignError> {
+        let t = &sc.timeline;
+        let (start, after) = (t.start_s, t.after_touchdown_s);
+        Ok(phasing_map(
+            &sc.phasing,
+            orbiter,
+            self.tx,
+            self.ep,
+            self.track,
+            start,
+            after,
+        )?)
+    }
+
+    /// The flyby B-plane map (Fig. 10) of the flyby `marco_map.flyby`, whose relay asset is
+    /// `template`.
+    ///
+    /// # Errors
+    /// [`DesignError::UnknownAsset`] when `marco_map.flyby` names no flyby; the map's errors.
+    pub fn marco(&self, sc: &LinkScenario, template: &RelayAsset) -> Result<MarcoMap, DesignError> {
+        let flyby_cfg = sc
+            .flybys
+            .iter()
+            .find(|f| f.name == sc.marco_map.flyby)
+            .ok_or_else(|| DesignError::UnknownAsset {
+                key: "marco_map.flyby",
+                name: sc.marco_map.flyby.clone(),
+            })?;
+        let (ep, track, timeline) = (self.ep, self.track, &sc.timeline);
+        let plasma = &sc.transmitter.plasma;
+        Ok(marco_map(
+            &sc.marco_map,
+            flyby_cfg,
+            template,
+            self.tx,
+            ep,
+            track,
+            timeline,
+            self.approach,
+            plasma,
+        )?)
+    }
+}
+
 fn window_min(
     samples: &[LinkSample],
     t0: f64,

@@ -9,10 +9,13 @@
 //! `builtin:<name>` selects one of the stand-ins compiled into the binary
 //! ([`BUILTIN_PATTERNS`]), anything else is a path (relative to the scenario file).
 
+use std::collections::BTreeSet;
+
+use marsnet_atmosphere::dispersion;
 use marsnet_dynamics::time::{TimeError, parse_utc, tdb_seconds_j2000};
 use marsnet_linkbudget::budget::{INSIGHT_UHF_HZ, LinkParams, PlasmaWindow};
 use marsnet_linkbudget::pattern::{GainPattern, PatternError};
-use marsnet_scenario::{Invalid, Validate, check};
+use marsnet_scenario::{Checks, Invalid, Rule, Validate, check_field};
 use serde::{Deserialize, Serialize};
 
 use crate::edl::EdlConfig;
@@ -700,439 +703,277 @@ impl LinkScenario {
     }
 }
 
-fn pattern_key(out: &mut Vec<Invalid>, key: &str, value: &str) {
-    if let Err(e) = load_pattern(value) {
-        out.push(Invalid::new(key, e.to_string()));
+/// Losses of the link budget.
+const LOSS_DB: Rule = Rule::non_negative("finite and >= 0 dB");
+/// Elevations (masks, Earth set).
+const ELEVATION: Rule = Rule::open(-90.0, 90.0, "in (-90, 90) deg");
+/// Evaluation steps.
+const STEP_S: Rule = Rule::left_open(0.0, 60.0, "in (0, 60] s");
+/// Durations and dispersion 3σ's and amplitudes.
+const NON_NEGATIVE: Rule = Rule::non_negative("finite and >= 0");
+/// Uniform ± fractions of the Monte Carlo.
+const FRACTION: Rule = Rule::right_open(0.0, 0.5, "in [0, 0.5)");
+
+/// `spec` (a `builtin:` name or a file path) must load as an antenna pattern.
+fn pattern_key(c: &mut Checks, name: &str, spec: &str) {
+    if let Err(e) = load_pattern(spec) {
+        c.push(name, e.to_string());
     }
 }
 
-fn receiver_checks(out: &mut Vec<Invalid>, prefix: &str, r: &ReceiverConfig) {
-    pattern_key(out, &format!("{prefix}.receiver.pattern"), &r.pattern);
-    for (k, v) in [
-        ("rx_circuit_loss_db", r.rx_circuit_loss_db),
-        ("polarization_loss_db", r.polarization_loss_db),
-        ("other_loss_db", r.other_loss_db),
-    ] {
-        check(
-            out,
-            &format!("{prefix}.receiver.{k}"),
-            v,
-            v >= 0.0,
-            "finite and >= 0 dB",
-        );
+/// `utc` must parse as a UTC epoch; the message starts with `label`.
+fn utc_key(c: &mut Checks, name: impl std::fmt::Display, label: &str, utc: &str) {
+    if let Err(e) = parse_utc(utc) {
+        c.push(name, format!("{label}: {e}"));
     }
-    let t = r.threshold_dbm;
-    check(
-        out,
-        &format!("{prefix}.receiver.threshold_dbm"),
-        t,
-        true,
-        "finite",
-    );
 }
 
-impl Validate for LinkScenario {
-    fn validate(&self) -> Vec<Invalid> {
-        let mut out = Vec::new();
-        let m = &self.mission;
-        for (k, v) in [
-            ("mission.entry_utc", &m.entry_utc),
-            ("mission.launch_utc", &m.launch_utc),
+/// The upper end `hi` of a range must be finite and above its finite lower end `lo`.
+fn range_key(c: &mut Checks, name: &str, (lo, hi): (f64, f64), allowed: &str) {
+    c.require(name, hi, lo.is_finite() && hi > lo, allowed);
+}
+
+impl MissionConfig {
+    /// Epochs that parse, a site latitude in (-90, 90) deg.
+    fn validate_into(&self, mut c: Checks) {
+        for (name, utc) in [
+            ("entry_utc", &self.entry_utc),
+            ("launch_utc", &self.launch_utc),
         ] {
-            if let Err(e) = utc_tdb_s(k, v) {
-                out.push(Invalid::new(k, format!("{k}: {}", e.source)));
-            }
+            let label = c.key(name);
+            utc_key(&mut c, name, &label, utc);
         }
-        check(
-            &mut out,
-            "mission.site_lat_deg",
-            m.site_lat_deg,
-            m.site_lat_deg.abs() < 90.0,
-            "a latitude in (-90, 90) deg",
-        );
-        check(
-            &mut out,
-            "mission.site_lon_deg",
-            m.site_lon_deg,
-            true,
-            "finite",
-        );
-        let tl = &self.timeline;
-        check(
-            &mut out,
-            "timeline.start_s",
-            tl.start_s,
-            tl.start_s <= 0.0,
-            "finite and <= 0 (s since entry)",
-        );
-        check(
-            &mut out,
-            "timeline.after_touchdown_s",
-            tl.after_touchdown_s,
-            tl.after_touchdown_s >= 0.0,
-            "finite and >= 0",
-        );
-        check(
-            &mut out,
-            "timeline.step_s",
-            tl.step_s,
-            tl.step_s > 0.0 && tl.step_s <= 60.0,
-            "in (0, 60] s",
-        );
-        check(
-            &mut out,
-            "timeline.relay_start_s",
-            tl.relay_start_s,
-            tl.relay_start_s >= tl.start_s,
-            "finite and >= timeline.start_s",
-        );
-        if let Err(e) = self.edl.validate() {
-            out.push(Invalid::new(format!("edl.{}", e.field()), e.to_string()));
+        let latitude = Rule::open(-90.0, 90.0, "a latitude in (-90, 90) deg");
+        check_field!(c, self.site_lat_deg, latitude);
+        check_field!(c, self.site_lon_deg, Rule::FINITE);
+    }
+}
+
+impl TimelineConfig {
+    /// A start at or before entry, a step in (0, 60] s, the relay after the start.
+    fn validate_into(&self, mut c: Checks) {
+        let before_entry = Rule::at_most(0.0, "finite and <= 0 (s since entry)");
+        check_field!(c, self.start_s, before_entry);
+        check_field!(c, self.after_touchdown_s, NON_NEGATIVE);
+        check_field!(c, self.step_s, STEP_S);
+        let after_start = Rule::at_least(self.start_s, "finite and >= timeline.start_s");
+        check_field!(c, self.relay_start_s, after_start);
+    }
+}
+
+impl TransmitterConfig {
+    /// A positive frequency, non-negative losses, patterns that load, an ordered plasma window.
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.frequency_hz, Rule::positive("finite and > 0 Hz"));
+        check_field!(c, self.tx_power_dbm, Rule::FINITE);
+        check_field!(c, self.tx_circuit_loss_db, LOSS_DB);
+        pattern_key(&mut c, "wpa_pattern", &self.wpa_pattern);
+        pattern_key(&mut c, "helix_pattern", &self.helix_pattern);
+        let p = &self.plasma;
+        let mut s = c.section("plasma");
+        let ordered = p.start_s.is_finite() && p.end_s >= p.start_s;
+        s.require("end_s", p.end_s, ordered, "finite and >= plasma.start_s");
+        check_field!(s, p.attenuation_db, LOSS_DB);
+    }
+}
+
+impl ReceiverConfig {
+    /// A pattern that loads, non-negative losses, a finite threshold.
+    fn validate_into(&self, mut c: Checks) {
+        pattern_key(&mut c, "pattern", &self.pattern);
+        check_field!(c, self.rx_circuit_loss_db, LOSS_DB);
+        check_field!(c, self.polarization_loss_db, LOSS_DB);
+        check_field!(c, self.other_loss_db, LOSS_DB);
+        check_field!(c, self.threshold_dbm, Rule::FINITE);
+    }
+}
+
+/// The checks every asset shares: its receiver, and a name not used by an earlier asset.
+fn asset_into(c: &mut Checks, names: &mut BTreeSet<String>, name: &str, receiver: &ReceiverConfig) {
+    receiver.validate_into(c.section("receiver"));
+    if !names.insert(name.to_owned()) {
+        c.push("name", "asset names must be unique");
+    }
+}
+
+impl OrbiterConfig {
+    /// Periapsis above 50 km, apoapsis not below it, LTAN in [0, 24) h (`names`: see
+    /// [`asset_into`]).
+    fn validate_into(&self, mut c: Checks, names: &mut BTreeSet<String>) {
+        let above_50 = Rule::above(50.0, "finite and > 50 km");
+        check_field!(c, self.periapsis_altitude_km, above_50);
+        let rp = self.periapsis_altitude_km;
+        let above_rp = Rule::at_least(rp, "finite and >= periapsis_altitude_km");
+        check_field!(c, self.apoapsis_altitude_km, above_rp);
+        check_field!(c, self.ltan_h, Rule::right_open(0.0, 24.0, "in [0, 24) h"));
+        check_field!(c, self.argp_deg, Rule::FINITE);
+        check_field!(c, self.mean_anomaly_at_entry_deg, Rule::FINITE);
+        asset_into(&mut c, names, &self.name, &self.receiver);
+    }
+}
+
+impl FlybyConfig {
+    /// A B-plane aimpoint off the centre, finite epochs (`names`: see [`asset_into`]).
+    fn validate_into(&self, mut c: Checks, names: &mut BTreeSet<String>) {
+        let b = self.b_r_km.hypot(self.b_t_km);
+        c.require("b_r_km", self.b_r_km, b > 0.0, "finite, with |B| > 0");
+        check_field!(c, self.b_t_km, Rule::FINITE);
+        check_field!(c, self.periapsis_after_entry_s, Rule::FINITE);
+        check_field!(c, self.boresight_reference_s, Rule::FINITE);
+        asset_into(&mut c, names, &self.name, &self.receiver);
+    }
+}
+
+impl StationConfig {
+    /// A latitude in [-90, 90] deg, an elevation mask in (-90, 90) deg (`names`: see
+    /// [`asset_into`]).
+    fn validate_into(&self, mut c: Checks, names: &mut BTreeSet<String>) {
+        let latitude = Rule::closed(-90.0, 90.0, "a latitude in [-90, 90] deg");
+        check_field!(c, self.lat_deg, latitude);
+        check_field!(c, self.lon_deg, Rule::FINITE);
+        check_field!(c, self.height_m, Rule::FINITE);
+        check_field!(c, self.elevation_mask_deg, ELEVATION);
+        asset_into(&mut c, names, &self.name, &self.receiver);
+    }
+}
+
+impl DteConfig {
+    /// Entry epochs that parse, a set elevation, a search up to 48 h, a positive step.
+    fn validate_into(&self, mut c: Checks) {
+        for (i, case) in self.cases.iter().enumerate() {
+            let name = format!("cases[{i}].entry_utc");
+            utc_key(&mut c, name, "entry_utc", &case.entry_utc);
         }
-        let t = &self.transmitter;
-        check(
-            &mut out,
-            "transmitter.frequency_hz",
-            t.frequency_hz,
-            t.frequency_hz > 0.0,
-            "finite and > 0 Hz",
-        );
-        check(
-            &mut out,
-            "transmitter.tx_power_dbm",
-            t.tx_power_dbm,
-            true,
-            "finite",
-        );
-        check(
-            &mut out,
-            "transmitter.tx_circuit_loss_db",
-            t.tx_circuit_loss_db,
-            t.tx_circuit_loss_db >= 0.0,
-            "finite and >= 0 dB",
-        );
-        pattern_key(&mut out, "transmitter.wpa_pattern", &t.wpa_pattern);
-        pattern_key(&mut out, "transmitter.helix_pattern", &t.helix_pattern);
-        let p = &t.plasma;
-        check(
-            &mut out,
-            "transmitter.plasma.end_s",
-            p.end_s,
-            p.start_s.is_finite() && p.end_s >= p.start_s,
-            "finite and >= plasma.start_s",
-        );
-        check(
-            &mut out,
-            "transmitter.plasma.attenuation_db",
-            p.attenuation_db,
-            p.attenuation_db >= 0.0,
-            "finite and >= 0 dB",
-        );
-        let mut names = std::collections::BTreeSet::new();
+        check_field!(c, self.set_elevation_deg, ELEVATION);
+        let search = Rule::left_open(0.0, 48.0, "in (0, 48] h");
+        check_field!(c, self.set_search_h, search);
+        check_field!(c, self.sub_mars_step_s, Rule::positive("finite and > 0 s"));
+    }
+}
+
+impl PhasingConfig {
+    /// The map and its window in `scenario`: `orbiter` must name one of its orbiters, the
+    /// elevation must hold for at most its timeline's `after_touchdown_s`.
+    fn validate_into(&self, mut c: Checks, scenario: &LinkScenario) {
+        if !scenario.orbiters.iter().any(|o| o.name == self.orbiter) {
+            let message = format!("must name an [[orbiter]] (got `{}`)", self.orbiter);
+            c.push("orbiter", message);
+        }
+        let anomalies = (self.mean_anomaly_min_deg, self.mean_anomaly_max_deg);
+        let allowed = "finite and > mean_anomaly_min_deg";
+        range_key(&mut c, "mean_anomaly_max_deg", anomalies, allowed);
+        for (name, n) in [("rows", self.rows), ("columns", self.columns)] {
+            c.require(name, n, (2..=4000).contains(&n), "in 2..=4000");
+        }
+        let allowed = "finite, >= 0 and <= timeline.after_touchdown_s";
+        let through = Rule::closed(0.0, scenario.timeline.after_touchdown_s, allowed);
+        check_field!(c, self.elevation_through_s, through);
+        let fov = Rule::left_open(0.0, 180.0, "in (0, 180] deg");
+        check_field!(c, self.field_of_view_deg, fov);
+        let half = self.mismatch_half_width_deg;
+        let band_ok = half >= 0.0 && self.mismatch_cone_deg.is_finite();
+        let allowed = "finite and >= 0 (with a finite mismatch_cone_deg)";
+        c.require("mismatch_half_width_deg", half, band_ok, allowed);
+        let margin = Rule::non_negative("finite and >= 0 s");
+        check_field!(c, self.timing_margin_s, margin);
+        check_field!(c, self.elevation_mask_deg, ELEVATION);
+        let bands = &self.elevation_bands_deg;
+        if bands.windows(2).any(|w| w[1] <= w[0]) || bands.iter().any(|v| !v.is_finite()) {
+            let message = "must be finite and strictly increasing";
+            c.push("elevation_bands_deg", message);
+        }
+    }
+}
+
+impl MarcoMapConfig {
+    /// The map of a flyby among `flybys`: increasing B·R and B·T ranges, 2 to 1000 points.
+    fn validate_into(&self, mut c: Checks, flybys: &[FlybyConfig]) {
+        if !flybys.iter().any(|f| f.name == self.flyby) {
+            let message = format!("must name a [[flyby]] (got `{}`)", self.flyby);
+            c.push("flyby", message);
+        }
+        let b_r = (self.b_r_min_km, self.b_r_max_km);
+        range_key(&mut c, "b_r_max_km", b_r, "finite and > b_r_min_km");
+        let b_t = (self.b_t_min_km, self.b_t_max_km);
+        range_key(&mut c, "b_t_max_km", b_t, "finite and > b_t_min_km");
+        let points = (2..=1000).contains(&self.points);
+        c.require("points", self.points, points, "in 2..=1000");
+        let percentile = Rule::closed(0.0, 100.0, "in [0, 100] %");
+        check_field!(c, self.clock_percentile, percentile);
+        check_field!(c, self.step_s, STEP_S);
+    }
+}
+
+impl McConfig {
+    /// Case count, a window of at least the timeline's `step_s`, non-negative 3σ's and
+    /// amplitudes, uniform fractions in [0, 0.5), the atmosphere dispersion's keys.
+    fn validate_into(&self, mut c: Checks, step_s: f64) {
+        let cases = (1..=1_000_000).contains(&self.cases);
+        c.require("cases", self.cases, cases, "in 1..=1000000");
+        let window = Rule::at_least(step_s, "finite and >= timeline.step_s");
+        check_field!(c, self.window_s, window);
+        check_field!(c, self.beard_wpa_db, NON_NEGATIVE);
+        check_field!(c, self.beard_helix_db, NON_NEGATIVE);
+        check_field!(c, self.entry_fpa_3sigma_deg, NON_NEGATIVE);
+        check_field!(c, self.entry_heading_3sigma_deg, NON_NEGATIVE);
+        check_field!(c, self.entry_speed_3sigma_m_s, NON_NEGATIVE);
+        check_field!(c, self.entry_time_3sigma_s, NON_NEGATIVE);
+        check_field!(c, self.wrist_amplitude_max_deg, NON_NEGATIVE);
+        check_field!(c, self.orbiter_timing_3sigma_s, NON_NEGATIVE);
+        check_field!(c, self.flyby_b_3sigma_km, NON_NEGATIVE);
+        check_field!(c, self.flyby_time_3sigma_s, NON_NEGATIVE);
+        check_field!(c, self.aeroshell_cd_uniform_fraction, FRACTION);
+        check_field!(c, self.parachute_cd_uniform_fraction, FRACTION);
+        check_field!(c, self.trigger_3sigma_fraction, FRACTION);
+        let (kind, ensembles, kl_model) = (self.atmosphere, &self.ensembles, &self.kl_model);
+        dispersion::validate_into(c.problems(), kind, ensembles, kl_model);
+    }
+}
+
+impl LinkScenario {
+    /// `orbiter_gravity` must name a Mars constants set.
+    fn gravity_into(&self, c: &mut Checks) {
         if marsnet_dynamics::mars::set(&self.orbiter_gravity).is_none() {
             let known: Vec<_> = marsnet_dynamics::mars::SETS
                 .iter()
                 .map(|s| s.name)
                 .collect();
-            out.push(Invalid::new(
-                "orbiter_gravity",
-                format!(
-                    "unknown Mars constants set `{}`; known: {}",
-                    self.orbiter_gravity,
-                    known.join(", ")
-                ),
-            ));
+            let message = format!(
+                "unknown Mars constants set `{}`; known: {}",
+                self.orbiter_gravity,
+                known.join(", ")
+            );
+            c.push("orbiter_gravity", message);
         }
-        for (i, o) in self.orbiters.iter().enumerate() {
-            let k = format!("orbiter[{i}]");
-            check(
-                &mut out,
-                &format!("{k}.periapsis_altitude_km"),
-                o.periapsis_altitude_km,
-                o.periapsis_altitude_km > 50.0,
-                "finite and > 50 km",
-            );
-            check(
-                &mut out,
-                &format!("{k}.apoapsis_altitude_km"),
-                o.apoapsis_altitude_km,
-                o.apoapsis_altitude_km >= o.periapsis_altitude_km,
-                "finite and >= periapsis_altitude_km",
-            );
-            check(
-                &mut out,
-                &format!("{k}.ltan_h"),
-                o.ltan_h,
-                (0.0..24.0).contains(&o.ltan_h),
-                "in [0, 24) h",
-            );
-            check(
-                &mut out,
-                &format!("{k}.argp_deg"),
-                o.argp_deg,
-                true,
-                "finite",
-            );
-            check(
-                &mut out,
-                &format!("{k}.mean_anomaly_at_entry_deg"),
-                o.mean_anomaly_at_entry_deg,
-                true,
-                "finite",
-            );
-            receiver_checks(&mut out, &k, &o.receiver);
-            if !names.insert(o.name.clone()) {
-                out.push(Invalid::new(
-                    format!("{k}.name"),
-                    "asset names must be unique",
-                ));
+    }
+}
+
+impl Validate for LinkScenario {
+    fn validate(&self) -> Vec<Invalid> {
+        Checks::collect(|c| {
+            self.mission.validate_into(c.section("mission"));
+            self.timeline.validate_into(c.section("timeline"));
+            if let Err(e) = self.edl.validate() {
+                c.section("edl").push(e.field(), e.to_string());
             }
-        }
-        for (i, f) in self.flybys.iter().enumerate() {
-            let k = format!("flyby[{i}]");
-            check(
-                &mut out,
-                &format!("{k}.b_r_km"),
-                f.b_r_km,
-                f.b_r_km.hypot(f.b_t_km) > 0.0,
-                "finite, with |B| > 0",
-            );
-            check(&mut out, &format!("{k}.b_t_km"), f.b_t_km, true, "finite");
-            check(
-                &mut out,
-                &format!("{k}.periapsis_after_entry_s"),
-                f.periapsis_after_entry_s,
-                true,
-                "finite",
-            );
-            check(
-                &mut out,
-                &format!("{k}.boresight_reference_s"),
-                f.boresight_reference_s,
-                true,
-                "finite",
-            );
-            receiver_checks(&mut out, &k, &f.receiver);
-            if !names.insert(f.name.clone()) {
-                out.push(Invalid::new(
-                    format!("{k}.name"),
-                    "asset names must be unique",
-                ));
+            self.transmitter.validate_into(c.section("transmitter"));
+            self.gravity_into(c);
+            let mut names = BTreeSet::new();
+            for (i, o) in self.orbiters.iter().enumerate() {
+                o.validate_into(c.section(format!("orbiter[{i}]")), &mut names);
             }
-        }
-        for (i, s) in self.stations.iter().enumerate() {
-            let k = format!("station[{i}]");
-            check(
-                &mut out,
-                &format!("{k}.lat_deg"),
-                s.lat_deg,
-                s.lat_deg.abs() <= 90.0,
-                "a latitude in [-90, 90] deg",
-            );
-            check(&mut out, &format!("{k}.lon_deg"), s.lon_deg, true, "finite");
-            check(
-                &mut out,
-                &format!("{k}.height_m"),
-                s.height_m,
-                true,
-                "finite",
-            );
-            check(
-                &mut out,
-                &format!("{k}.elevation_mask_deg"),
-                s.elevation_mask_deg,
-                s.elevation_mask_deg.abs() < 90.0,
-                "in (-90, 90) deg",
-            );
-            receiver_checks(&mut out, &k, &s.receiver);
-            if !names.insert(s.name.clone()) {
-                out.push(Invalid::new(
-                    format!("{k}.name"),
-                    "asset names must be unique",
-                ));
+            for (i, f) in self.flybys.iter().enumerate() {
+                f.validate_into(c.section(format!("flyby[{i}]")), &mut names);
             }
-        }
-        let d = &self.dte;
-        for (i, c) in d.cases.iter().enumerate() {
-            if let Err(e) = utc_tdb_s("entry_utc", &c.entry_utc) {
-                out.push(Invalid::new(
-                    format!("dte.cases[{i}].entry_utc"),
-                    format!("entry_utc: {}", e.source),
-                ));
+            for (i, s) in self.stations.iter().enumerate() {
+                s.validate_into(c.section(format!("station[{i}]")), &mut names);
             }
-        }
-        check(
-            &mut out,
-            "dte.set_elevation_deg",
-            d.set_elevation_deg,
-            d.set_elevation_deg.abs() < 90.0,
-            "in (-90, 90) deg",
-        );
-        check(
-            &mut out,
-            "dte.set_search_h",
-            d.set_search_h,
-            d.set_search_h > 0.0 && d.set_search_h <= 48.0,
-            "in (0, 48] h",
-        );
-        check(
-            &mut out,
-            "dte.sub_mars_step_s",
-            d.sub_mars_step_s,
-            d.sub_mars_step_s > 0.0,
-            "finite and > 0 s",
-        );
-        let p = &self.phasing;
-        if !self.orbiters.iter().any(|o| o.name == p.orbiter) {
-            out.push(Invalid::new(
-                "phasing.orbiter",
-                format!("must name an [[orbiter]] (got `{}`)", p.orbiter),
-            ));
-        }
-        check(
-            &mut out,
-            "phasing.mean_anomaly_max_deg",
-            p.mean_anomaly_max_deg,
-            p.mean_anomaly_min_deg.is_finite() && p.mean_anomaly_max_deg > p.mean_anomaly_min_deg,
-            "finite and > mean_anomaly_min_deg",
-        );
-        for (k, v) in [("phasing.rows", p.rows), ("phasing.columns", p.columns)] {
-            if !(2..=4000).contains(&v) {
-                out.push(Invalid::new(k, format!("must be in 2..=4000 (got {v})")));
-            }
-        }
-        check(
-            &mut out,
-            "phasing.elevation_through_s",
-            p.elevation_through_s,
-            p.elevation_through_s >= 0.0 && p.elevation_through_s <= tl.after_touchdown_s,
-            "finite, >= 0 and <= timeline.after_touchdown_s",
-        );
-        check(
-            &mut out,
-            "phasing.field_of_view_deg",
-            p.field_of_view_deg,
-            p.field_of_view_deg > 0.0 && p.field_of_view_deg <= 180.0,
-            "in (0, 180] deg",
-        );
-        check(
-            &mut out,
-            "phasing.mismatch_half_width_deg",
-            p.mismatch_half_width_deg,
-            p.mismatch_half_width_deg >= 0.0 && p.mismatch_cone_deg.is_finite(),
-            "finite and >= 0 (with a finite mismatch_cone_deg)",
-        );
-        check(
-            &mut out,
-            "phasing.timing_margin_s",
-            p.timing_margin_s,
-            p.timing_margin_s >= 0.0,
-            "finite and >= 0 s",
-        );
-        check(
-            &mut out,
-            "phasing.elevation_mask_deg",
-            p.elevation_mask_deg,
-            p.elevation_mask_deg.abs() < 90.0,
-            "in (-90, 90) deg",
-        );
-        if p.elevation_bands_deg.windows(2).any(|w| w[1] <= w[0])
-            || p.elevation_bands_deg.iter().any(|v| !v.is_finite())
-        {
-            out.push(Invalid::new(
-                "phasing.elevation_bands_deg",
-                "must be finite and strictly increasing",
-            ));
-        }
-        let mm = &self.marco_map;
-        if !self.flybys.iter().any(|f| f.name == mm.flyby) {
-            out.push(Invalid::new(
-                "marco_map.flyby",
-                format!("must name a [[flyby]] (got `{}`)", mm.flyby),
-            ));
-        }
-        check(
-            &mut out,
-            "marco_map.b_r_max_km",
-            mm.b_r_max_km,
-            mm.b_r_min_km.is_finite() && mm.b_r_max_km > mm.b_r_min_km,
-            "finite and > b_r_min_km",
-        );
-        check(
-            &mut out,
-            "marco_map.b_t_max_km",
-            mm.b_t_max_km,
-            mm.b_t_min_km.is_finite() && mm.b_t_max_km > mm.b_t_min_km,
-            "finite and > b_t_min_km",
-        );
-        if !(2..=1000).contains(&mm.points) {
-            out.push(Invalid::new(
-                "marco_map.points",
-                format!("must be in 2..=1000 (got {})", mm.points),
-            ));
-        }
-        check(
-            &mut out,
-            "marco_map.clock_percentile",
-            mm.clock_percentile,
-            (0.0..=100.0).contains(&mm.clock_percentile),
-            "in [0, 100] %",
-        );
-        check(
-            &mut out,
-            "marco_map.step_s",
-            mm.step_s,
-            mm.step_s > 0.0 && mm.step_s <= 60.0,
-            "in (0, 60] s",
-        );
-        let mc = &self.mc;
-        if mc.cases == 0 || mc.cases > 1_000_000 {
-            out.push(Invalid::new(
-                "mc.cases",
-                format!("must be in 1..=1000000 (got {})", mc.cases),
-            ));
-        }
-        check(
-            &mut out,
-            "mc.window_s",
-            mc.window_s,
-            mc.window_s >= tl.step_s,
-            "finite and >= timeline.step_s",
-        );
-        for (k, v) in [
-            ("mc.beard_wpa_db", mc.beard_wpa_db),
-            ("mc.beard_helix_db", mc.beard_helix_db),
-            ("mc.entry_fpa_3sigma_deg", mc.entry_fpa_3sigma_deg),
-            ("mc.entry_heading_3sigma_deg", mc.entry_heading_3sigma_deg),
-            ("mc.entry_speed_3sigma_m_s", mc.entry_speed_3sigma_m_s),
-            ("mc.entry_time_3sigma_s", mc.entry_time_3sigma_s),
-            ("mc.wrist_amplitude_max_deg", mc.wrist_amplitude_max_deg),
-            ("mc.orbiter_timing_3sigma_s", mc.orbiter_timing_3sigma_s),
-            ("mc.flyby_b_3sigma_km", mc.flyby_b_3sigma_km),
-            ("mc.flyby_time_3sigma_s", mc.flyby_time_3sigma_s),
-        ] {
-            check(&mut out, k, v, v >= 0.0, "finite and >= 0");
-        }
-        for (k, v) in [
-            (
-                "mc.aeroshell_cd_uniform_fraction",
-                mc.aeroshell_cd_uniform_fraction,
-            ),
-            (
-                "mc.parachute_cd_uniform_fraction",
-                mc.parachute_cd_uniform_fraction,
-            ),
-            ("mc.trigger_3sigma_fraction", mc.trigger_3sigma_fraction),
-        ] {
-            check(&mut out, k, v, (0.0..0.5).contains(&v), "in [0, 0.5)");
-        }
-        marsnet_atmosphere::dispersion::validate_into(
-            &mut out,
-            mc.atmosphere,
-            &mc.ensembles,
-            &mc.kl_model,
-        );
-        out
+            self.dte.validate_into(c.section("dte"));
+            self.phasing.validate_into(c.section("phasing"), self);
+            let flybys = &self.flybys;
+            self.marco_map.validate_into(c.section("marco_map"), flybys);
+            self.mc.validate_into(c.section("mc"), self.timeline.step_s);
+        })
     }
 
     fn resolve_paths(&mut self, base: &std::path::Path) {

@@ -10,8 +10,7 @@
 //!   order; files traces.csv, metrics.csv, cases.csv, case_traces.f32, run.mcap topics, the
 //!   Figs. 11–13.
 
-use marsnet_engine::{Context, Outputs, Plan, Study, StudyError, StudyInfo, TrialKeys};
-use marsnet_stats::Shard;
+use marsnet_engine::{Context, Done, Outputs, Run, Study, StudyError, StudyInfo};
 
 use crate::design::{self, DesignError, LinkDesign};
 use crate::mc::case::{CaseResult, McSetup};
@@ -40,21 +39,13 @@ impl Study for Design {
     type Record = ();
     type Results = DesignSummary;
 
-    fn info(&self) -> StudyInfo {
-        StudyInfo {
-            command: "link",
-            subcommand: "design",
-            trials: None,
-        }
-    }
+    const INFO: StudyInfo = StudyInfo::design("link", "design");
 
-    fn plan(&self, _: &LinkScenario) -> Option<Plan> {
-        None
-    }
-
-    fn announce(&self, sc: &LinkScenario, name: &str, _: Shard) -> String {
+    fn announce(&self, ctx: &Context<'_, LinkScenario>) -> String {
+        let sc = ctx.scenario;
         format!(
-            "link design: scenario {name}, entry {}, {} assets, phasing map {} x {}, flyby map {} x {}",
+            "link design: scenario {}, entry {}, {} assets, phasing map {} x {}, flyby map {} x {}",
+            ctx.scenario_name,
             sc.mission.entry_utc,
             sc.asset_names().len(),
             sc.phasing.rows,
@@ -64,35 +55,23 @@ impl Study for Design {
         )
     }
 
-    fn design(&self, sc: &LinkScenario, _: &Context) -> Result<LinkDesign, StudyError> {
-        design::run(sc).map_err(|e| design_error("nominal design", e))
+    fn design(&self, ctx: &Context<'_, LinkScenario>) -> Result<LinkDesign, StudyError> {
+        design::run(ctx.scenario).map_err(|e| design_error("nominal design", e))
     }
 
-    fn trial(&self, _: &LinkScenario, _: &LinkDesign, _: u64, _: u64) -> Result<(), StudyError> {
-        Ok(())
-    }
-
-    fn results(
-        &self,
-        sc: &LinkScenario,
-        d: &LinkDesign,
-        _: &[()],
-    ) -> Result<DesignSummary, StudyError> {
-        Ok(design_summary(d, sc.timeline.relay_start_s))
+    fn results(&self, run: Run<'_, Self>, _: &[()]) -> Result<DesignSummary, StudyError> {
+        Ok(design_summary(
+            run.design,
+            run.scenario.timeline.relay_start_s,
+        ))
     }
 
     fn report(&self, sc: &LinkScenario, r: &DesignSummary) -> String {
         report::design_report(sc, r)
     }
 
-    fn write(
-        &self,
-        sc: &LinkScenario,
-        d: &LinkDesign,
-        r: &DesignSummary,
-        _: &[()],
-        out: &mut Outputs<'_>,
-    ) -> Result<(), StudyError> {
+    fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {
+        let (sc, d, r) = (done.scenario, done.design, done.results);
         out.csv("events.csv", &tables::events_csv(d))?;
         out.csv("links.csv", &tables::links_csv(d))?;
         out.csv("dte.csv", &tables::dte_csv(d))?;
@@ -115,74 +94,48 @@ impl Study for Mc {
     type Record = CaseResult;
     type Results = McResults;
 
-    fn info(&self) -> StudyInfo {
-        StudyInfo {
-            command: "link",
-            subcommand: "mc",
-            trials: Some(TrialKeys {
-                label: "cases",
-                count_key: "mc.cases",
-                seed_key: "mc.seed",
-            }),
-        }
-    }
+    const INFO: StudyInfo = StudyInfo::monte_carlo("link", "mc", "mc.cases", "mc.seed");
 
-    fn plan(&self, sc: &LinkScenario) -> Option<Plan> {
-        Some(Plan {
-            trials: sc.mc.cases as u64,
-            seed: sc.mc.seed,
-        })
-    }
-
-    fn announce(&self, sc: &LinkScenario, name: &str, shard: Shard) -> String {
+    fn announce(&self, ctx: &Context<'_, LinkScenario>) -> String {
+        let sc = ctx.scenario;
         format!(
-            "link mc: scenario {name}, {} cases{}, seed {}, atmosphere {:?}",
+            "link mc: scenario {}, {} cases{}, seed {}, atmosphere {:?}",
+            ctx.scenario_name,
             sc.mc.cases,
-            marsnet_engine::shard_suffix(shard),
+            ctx.shard_suffix(),
             sc.mc.seed,
             sc.mc.atmosphere
         )
     }
 
-    fn design(&self, sc: &LinkScenario, _: &Context) -> Result<McSetup, StudyError> {
+    fn design(&self, ctx: &Context<'_, LinkScenario>) -> Result<McSetup, StudyError> {
+        let sc = ctx.scenario;
         let (eph, entry) = design::ephemeris(sc).map_err(|e| StudyError::input("ephemeris", e))?;
         let d = design::run_with(sc, &eph, entry).map_err(|e| design_error("nominal design", e))?;
         McSetup::new(sc, d, eph, entry).map_err(|e| StudyError::analysis("Monte Carlo set-up", e))
     }
 
-    fn trial(
-        &self,
-        _: &LinkScenario,
-        setup: &McSetup,
-        _: u64,
-        index: u64,
-    ) -> Result<CaseResult, StudyError> {
-        setup
+    /// The case's streams come from the set-up's seed, which is the plan's (`mc.seed`).
+    fn trial(&self, run: Run<'_, Self>, _: u64, index: u64) -> Result<CaseResult, StudyError> {
+        run.design
             .run_case(index)
             .map_err(|e| StudyError::analysis("Monte Carlo case", e))
     }
 
-    fn results(
-        &self,
-        sc: &LinkScenario,
-        setup: &McSetup,
-        records: &[CaseResult],
-    ) -> Result<McResults, StudyError> {
-        Ok(crate::mc::results_of(sc, setup.design(), records))
+    fn results(&self, run: Run<'_, Self>, records: &[CaseResult]) -> Result<McResults, StudyError> {
+        Ok(crate::mc::results_of(
+            run.scenario,
+            run.design.design(),
+            records,
+        ))
     }
 
     fn report(&self, _: &LinkScenario, r: &McResults) -> String {
         report::mc_report(r)
     }
 
-    fn write(
-        &self,
-        sc: &LinkScenario,
-        setup: &McSetup,
-        r: &McResults,
-        records: &[CaseResult],
-        out: &mut Outputs<'_>,
-    ) -> Result<(), StudyError> {
+    fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {
+        let (sc, setup, r, records) = (done.scenario, done.design, done.results, done.records);
         let names: Vec<String> = setup
             .design()
             .assets

@@ -3,6 +3,8 @@
 //! formulas, and determinism across thread counts.
 #![allow(clippy::unwrap_used, missing_docs)]
 
+mod common;
+
 use marsnet_link::design::{EVENT_KEYS, LinkDesign, run};
 use marsnet_link::relay::AssetGeometry;
 use marsnet_link::scenario::LinkScenario;
@@ -120,16 +122,7 @@ fn map_sizes_and_time() {
 #[test]
 fn identical_for_any_thread_count() {
     let sc = LinkScenario::default();
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let two = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .unwrap();
-    let a = one.install(|| run(&sc).unwrap());
-    let b = two.install(|| run(&sc).unwrap());
+    let (a, b) = common::on_1_and_2_threads(|| run(&sc).unwrap());
     assert_eq!(a.phasing, b.phasing);
     assert_eq!(a.marco, b.marco);
     assert_eq!(a.roll_sweep, b.roll_sweep);

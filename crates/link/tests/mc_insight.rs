@@ -3,18 +3,13 @@
 //! the engine stores a shard's records), and the time budget (900 cases × 5 assets at 1 s ≤ 10 s on 2 cores).
 #![allow(clippy::unwrap_used, missing_docs)]
 
+mod common;
+
+use common::quiet;
 use marsnet_link::design::{ephemeris, run_with};
 use marsnet_link::mc::case::{CaseResult, McSetup};
 use marsnet_link::mc::{results_of, run_cases};
 use marsnet_link::scenario::LinkScenario;
-use marsnet_stats::ProgressOptions;
-
-fn quiet() -> ProgressOptions {
-    ProgressOptions {
-        enabled: false,
-        label: String::new(),
-    }
-}
 
 #[test]
 fn insight_900_cases_findings_and_budget() {
@@ -85,16 +80,7 @@ fn cases_identical_for_one_and_two_threads() {
     let d = run_with(&sc, &eph, entry).unwrap();
     let setup = McSetup::new(&sc, d, eph, entry).unwrap();
     let cases: Vec<u64> = (0..40).collect();
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap();
-    let two = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .unwrap();
-    let a = one.install(|| run_cases(&setup, &cases, &quiet()).unwrap());
-    let b = two.install(|| run_cases(&setup, &cases, &quiet()).unwrap());
+    let (a, b) = common::on_1_and_2_threads(|| run_cases(&setup, &cases, &quiet()).unwrap());
     assert_eq!(format!("{a:?}"), format!("{b:?}"));
     // A shard's cases equal the same cases of the whole run.
     let odd: Vec<u64> = (0..40).filter(|c| c % 2 == 1).collect();

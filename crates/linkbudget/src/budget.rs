@@ -30,7 +30,7 @@
 //! [`LinkParams::evaluate`] returns every term as a [`LinkTerms`], so one number can be audited.
 //! SI units inside (m, Hz, s); dB quantities carry `_db`, `_dbm` or `_dbic` in their names.
 
-use marsnet_scenario::{Invalid, check};
+use marsnet_scenario::{Checks, Invalid, Rule, check_field};
 use serde::{Deserialize, Serialize};
 
 /// Speed of light in vacuum, m/s (exact, SI).
@@ -217,45 +217,22 @@ impl LinkParams {
     /// and > 0; powers and threshold finite; losses finite and ≥ 0; plasma times finite with
     /// `end_s ≥ start_s`, attenuation finite and ≥ 0.
     pub fn validate(&self, prefix: &str, out: &mut Vec<Invalid>) {
-        let key = |name: &str| {
-            if prefix.is_empty() {
-                name.to_owned()
-            } else {
-                format!("{prefix}.{name}")
-            }
-        };
-        let f = self.frequency_hz;
-        check(out, &key("frequency_hz"), f, f > 0.0, "finite and > 0");
-        for (name, v) in [
-            ("tx_power_dbm", self.tx_power_dbm),
-            ("threshold_dbm", self.threshold_dbm),
-        ] {
-            check(out, &key(name), v, true, "finite");
-        }
-        for (name, v) in [
-            ("tx_circuit_loss_db", self.tx_circuit_loss_db),
-            ("rx_circuit_loss_db", self.rx_circuit_loss_db),
-            ("polarization_loss_db", self.polarization_loss_db),
-            ("other_loss_db", self.other_loss_db),
-        ] {
-            check(out, &key(name), v, v >= 0.0, "finite and >= 0 (a loss)");
-        }
+        let mut c = Checks::at(out, prefix);
+        let finite = Rule::FINITE;
+        check_field!(c, self.frequency_hz, Rule::positive("finite and > 0"));
+        check_field!(c, self.tx_power_dbm, finite);
+        check_field!(c, self.threshold_dbm, finite);
+        let loss = Rule::non_negative("finite and >= 0 (a loss)");
+        check_field!(c, self.tx_circuit_loss_db, loss);
+        check_field!(c, self.rx_circuit_loss_db, loss);
+        check_field!(c, self.polarization_loss_db, loss);
+        check_field!(c, self.other_loss_db, loss);
         if let Some(w) = &self.plasma {
-            check(out, &key("plasma.start_s"), w.start_s, true, "finite");
-            check(
-                out,
-                &key("plasma.end_s"),
-                w.end_s,
-                w.end_s >= w.start_s,
-                "finite and >= plasma.start_s",
-            );
-            check(
-                out,
-                &key("plasma.attenuation_db"),
-                w.attenuation_db,
-                w.attenuation_db >= 0.0,
-                "finite and >= 0",
-            );
+            let mut c = c.section("plasma");
+            check_field!(c, w.start_s, finite);
+            let after_start = Rule::at_least(w.start_s, "finite and >= plasma.start_s");
+            check_field!(c, w.end_s, after_start);
+            check_field!(c, w.attenuation_db, Rule::non_negative("finite and >= 0"));
         }
     }
 }

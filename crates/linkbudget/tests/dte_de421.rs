@@ -148,54 +148,64 @@ const fn light_time(name: &'static str, column: &'static str, got: fn(&Got) -> f
     }
 }
 
-const QUANTITIES: [Quantity; 12] = {
-    use Compare::{Difference as D, OnSky};
+/// A direction's two angles: the elevation-like one compared as a difference, the
+/// azimuth-like one as an on-sky angle (times the cosine of the first one's reference).
+const fn direction(
+    names: [&'static str; 2],
+    columns: [&'static str; 2],
+    got: [fn(&Got) -> f64; 2],
+) -> [Quantity; 2] {
     [
-        angle("Green Bank Mars elevation", "gb_mars_el_deg", D, |g| {
-            g.green_bank.elevation_deg
-        }),
-        angle(
+        angle(names[0], columns[0], Compare::Difference, got[0]),
+        angle(names[1], columns[1], Compare::OnSky(columns[0]), got[1]),
+    ]
+}
+
+const QUANTITIES: [Quantity; 12] = {
+    let [gb_el, gb_az] = direction(
+        [
+            "Green Bank Mars elevation",
             "Green Bank Mars azimuth x cos el",
-            "gb_mars_az_deg",
-            OnSky("gb_mars_el_deg"),
-            |g| g.green_bank.azimuth_deg,
-        ),
-        angle("Effelsberg Mars elevation", "ef_mars_el_deg", D, |g| {
-            g.effelsberg.elevation_deg
-        }),
-        angle(
+        ],
+        ["gb_mars_el_deg", "gb_mars_az_deg"],
+        [|g| g.green_bank.elevation_deg, |g| g.green_bank.azimuth_deg],
+    );
+    let [ef_el, ef_az] = direction(
+        [
+            "Effelsberg Mars elevation",
             "Effelsberg Mars azimuth x cos el",
-            "ef_mars_az_deg",
-            OnSky("ef_mars_el_deg"),
-            |g| g.effelsberg.azimuth_deg,
-        ),
-        angle("sub-Mars geodetic latitude", "submars_lat_deg", D, |g| {
-            g.sub_mars.lat_deg
-        }),
-        angle(
-            "sub-Mars longitude x cos lat",
-            "submars_lon_deg",
-            OnSky("submars_lat_deg"),
-            |g| g.sub_mars.lon_deg,
-        ),
-        angle(
+        ],
+        ["ef_mars_el_deg", "ef_mars_az_deg"],
+        [|g| g.effelsberg.elevation_deg, |g| g.effelsberg.azimuth_deg],
+    );
+    let [sub_lat, sub_lon] = direction(
+        ["sub-Mars geodetic latitude", "sub-Mars longitude x cos lat"],
+        ["submars_lat_deg", "submars_lon_deg"],
+        [|g| g.sub_mars.lat_deg, |g| g.sub_mars.lon_deg],
+    );
+    let [insight_el, insight_az] = direction(
+        [
             "InSight Earth elevation (normal)",
-            "insight_earth_el_deg",
-            D,
-            |g| g.insight.elevation_deg,
-        ),
+            "InSight Earth azimuth x cos el",
+        ],
+        ["insight_earth_el_deg", "insight_earth_az_deg"],
+        [|g| g.insight.elevation_deg, |g| g.insight.azimuth_deg],
+    );
+    [
+        gb_el,
+        gb_az,
+        ef_el,
+        ef_az,
+        sub_lat,
+        sub_lon,
+        insight_el,
         angle(
             "InSight Earth elevation (radial)",
             "insight_earth_el_radial_deg",
-            D,
+            Compare::Difference,
             |g| g.insight.elevation_radial_deg,
         ),
-        angle(
-            "InSight Earth azimuth x cos el",
-            "insight_earth_az_deg",
-            OnSky("insight_earth_el_deg"),
-            |g| g.insight.azimuth_deg,
-        ),
+        insight_az,
         light_time("light time Mars -> Green Bank", "gb_light_time_s", |g| {
             g.green_bank.light_time_s
         }),

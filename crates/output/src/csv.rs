@@ -51,6 +51,16 @@ impl From<bool> for Cell {
     }
 }
 
+/// The cell text of a number: Rust's shortest round-trip form, NaN as an empty cell (e.g.
+/// "no line of sight", "not reached").
+pub fn number_cell(v: f64) -> String {
+    if v.is_nan() {
+        String::new()
+    } else {
+        format!("{v}")
+    }
+}
+
 fn escape(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
@@ -75,8 +85,7 @@ impl CsvTable {
             cells
                 .into_iter()
                 .map(|c| match c {
-                    Cell::Num(v) if v.is_nan() => String::new(),
-                    Cell::Num(v) => format!("{v}"),
+                    Cell::Num(v) => number_cell(v),
                     Cell::Int(v) => v.to_string(),
                     Cell::Text(s) => escape(&s),
                 })
@@ -129,5 +138,13 @@ mod tests {
             .and_then(|v| v.parse().ok())
             .expect("number");
         assert_eq!(back, 0.1);
+    }
+
+    #[test]
+    fn number_cells_are_shortest_round_trip_and_nan_is_empty() {
+        assert_eq!(number_cell(0.1), "0.1");
+        assert_eq!(number_cell(-2.0), "-2");
+        assert_eq!(number_cell(f64::INFINITY), "inf");
+        assert_eq!(number_cell(f64::NAN), "");
     }
 }

@@ -11,9 +11,7 @@
 use marsnet_atmosphere::Vacuum;
 use marsnet_dynamics::frames::{CartesianState, inertial_to_fixed};
 use marsnet_dynamics::sphere::LatLon;
-use marsnet_dynamics::trajectory::{
-    Landing, Tolerances, fly_to_surface, fly_to_surface_with, propagate_to,
-};
+use marsnet_dynamics::trajectory::{Landing, Tolerances, fly_to_surface_with, propagate_to};
 use marsnet_dynamics::{CartesianEom, PlanetRelative, Rtn, Vehicle};
 use nalgebra::Vector3;
 
@@ -192,12 +190,13 @@ impl<'m> Delivery<'m> {
     /// Fly a probe from `(t_s, state)` to the surface.
     pub fn fly(&self, t_s: f64, state: CartesianState) -> Result<Outcome, TargetError> {
         let m = self.models;
-        let landing = fly_to_surface(
+        let landing = fly_to_surface_with(
             &self.probe_eom(),
             t_s,
             state,
             t_s + m.max_flight_s,
             &self.tolerances,
+            |_| {},
         )
         .map_err(|source| TargetError::Propagation {
             what: format!("flying a probe from t = {:.0} s to the surface", t_s),

@@ -9,6 +9,7 @@ use marsnet_output::plot::{
     render_histogram_nonempty as render_histogram, render_nonempty as render,
 };
 
+use crate::demo::DemoCase;
 use crate::design_report::{DesignReport, LinearityLimits};
 use crate::linearity::LinearityPoint;
 use crate::mc::record::{TrialRecord, TrialStatus};
@@ -84,6 +85,22 @@ pub fn sweep(
     Ok(())
 }
 
+/// The two Fig. 3a series of a carrier: name suffix, offset (Δlon, Δlat) of a case, marker
+/// size, shape and fill.
+type OffsetMarkers = (&'static str, fn(&DemoCase) -> [f64; 2], u32, Marker, bool);
+
+/// Fig. 3a: open circles at the targets, crosses at the achieved offsets.
+const FIG3A_MARKERS: [OffsetMarkers; 2] = [
+    ("target", |c| c.target_offset_deg, 6, Marker::Circle, false),
+    (
+        "achieved",
+        |c| c.achieved_offset_deg,
+        5,
+        Marker::Cross,
+        true,
+    ),
+];
+
 /// Figs. 3, 4 and 6 (`limits`: the Fig. 4 first misses, per direction).
 ///
 /// # Errors
@@ -113,32 +130,18 @@ pub fn design(
         } else {
             format!("heading {h} deg")
         };
-        s3a.push(Series {
-            name: format!("{who}: target"),
-            points: cases
-                .iter()
-                .map(|c| (c.target_offset_deg[0], c.target_offset_deg[1]))
-                .collect(),
-            style: SeriesStyle::Markers {
-                color: Rgb::palette(2 * k),
-                size: 6,
-                marker: Marker::Circle,
-                filled: false,
-            },
-        });
-        s3a.push(Series {
-            name: format!("{who}: achieved"),
-            points: cases
-                .iter()
-                .map(|c| (c.achieved_offset_deg[0], c.achieved_offset_deg[1]))
-                .collect(),
-            style: SeriesStyle::Markers {
-                color: Rgb::palette(2 * k + 1),
-                size: 5,
-                marker: Marker::Cross,
-                filled: true,
-            },
-        });
+        for (j, &(what, offset, size, marker, filled)) in FIG3A_MARKERS.iter().enumerate() {
+            s3a.push(Series {
+                name: format!("{who}: {what}"),
+                points: cases.iter().map(|c| offset(c).into()).collect(),
+                style: SeriesStyle::Markers {
+                    color: Rgb::palette(2 * k + j),
+                    size,
+                    marker,
+                    filled,
+                },
+            });
+        }
         s3b.push(Series {
             name: who,
             points: cases

@@ -5,12 +5,13 @@
 
 use marsnet_atmosphere::{
     AbovePolicy, Atmosphere, BelowPolicy, DensityTable, Exponential, RangePolicy, TableFormat,
+    dispersion,
 };
 use marsnet_dynamics::body::SECONDS_PER_DAY;
 use marsnet_dynamics::entry::EntryInterface;
 use marsnet_dynamics::trajectory::Tolerances;
 use marsnet_dynamics::{Body, PlanetRelative, Vehicle};
-use marsnet_scenario::{Invalid, Validate, check};
+use marsnet_scenario::{Checks, Invalid, Rule, Validate, check_field, resolve_path};
 use serde::{Deserialize, Serialize};
 
 use crate::downrange::DownrangeAxis;
@@ -500,474 +501,242 @@ pub struct TargetScenario {
     pub mc: McConfig,
 }
 
+/// Most physical constants, sizes and tolerances.
+const POSITIVE: Rule = Rule::positive("finite and > 0");
+/// Separation times before entry.
+const DAYS: Rule = Rule::left_open(0.0, 100.0, "finite, within (0, 100] days");
+/// Relative integration tolerances.
+const RTOL: Rule = Rule::open(0.0, 1e-2, "finite, within (0, 1e-2)");
+/// Uniform ± fractions of the Monte Carlo.
+const FRACTION: Rule = Rule::right_open(0.0, 1.0, "finite, within [0, 1)");
+
 impl Validate for TargetScenario {
     fn resolve_paths(&mut self, base: &std::path::Path) {
-        if let Some(f) = &self.atmosphere.file
-            && std::path::Path::new(f).is_relative()
-        {
-            self.atmosphere.file = Some(base.join(f).display().to_string());
-        }
+        resolve_path(&mut self.atmosphere.file, base);
     }
 
     fn validate(&self) -> Vec<Invalid> {
-        let mut v = Vec::new();
-        let m = &self.mars;
-        check(
-            &mut v,
-            "mars.mu_m3_s2",
-            m.mu_m3_s2,
-            m.mu_m3_s2 > 0.0,
-            "finite and > 0",
-        );
-        check(
-            &mut v,
-            "mars.radius_m",
-            m.radius_m,
-            m.radius_m > 0.0,
-            "finite and > 0",
-        );
-        check(
-            &mut v,
-            "mars.j2",
-            m.j2,
-            m.j2.abs() < 0.1,
-            "finite with |J2| < 0.1",
-        );
-        check(
-            &mut v,
-            "mars.rotation_period_days",
-            m.rotation_period_days,
-            m.rotation_period_days != 0.0,
-            "finite and non-zero (negative = retrograde)",
-        );
-        let a = &self.atmosphere;
-        if a.model == AtmosphereModel::Exponential {
-            check(
-                &mut v,
-                "atmosphere.rho0_kg_m3",
-                a.rho0_kg_m3,
-                a.rho0_kg_m3 > 0.0,
-                "finite and > 0",
-            );
-            check(
-                &mut v,
-                "atmosphere.ref_altitude_m",
-                a.ref_altitude_m,
-                true,
-                "finite",
-            );
-            check(
-                &mut v,
-                "atmosphere.scale_height_m",
-                a.scale_height_m,
-                a.scale_height_m > 0.0,
-                "finite and > 0",
-            );
-            check(
-                &mut v,
-                "atmosphere.top_altitude_m",
-                a.top_altitude_m,
-                a.top_altitude_m > a.ref_altitude_m,
-                "finite and above ref_altitude_m",
-            );
+        Checks::collect(|c| {
+            self.mars.validate_into(c.section("mars"));
+            if self.atmosphere.model == AtmosphereModel::Exponential {
+                self.atmosphere.validate_into(c.section("atmosphere"));
+            }
+            entry_into(c.section("entry"), &self.entry);
+            let k = &self.carrier;
+            let carrier = VehicleConfig {
+                beta_kg_m2: k.beta_kg_m2,
+                lift_to_drag: k.lift_to_drag,
+                bank_deg: k.bank_deg,
+            };
+            self.probe.validate_into(c.section("probe"));
+            carrier.validate_into(c.section("carrier"));
+            self.integrator.validate_into(c.section("integrator"));
+            self.sweep.validate_into(c.section("sweep"));
+            self.design.validate_into(c.section("design"));
+            let model = self.atmosphere.model;
+            self.mc.validate_into(c.section("mc"), model);
+            let probes_mass = 2.0 * self.design.pairs.len() as f64 * self.mc.probe_mass_kg;
+            if self.mc.carrier_recoil && self.mc.carrier_mass_kg <= probes_mass {
+                c.push(
+                    "mc.carrier_mass_kg",
+                    format!("must exceed the mass of all probes ({probes_mass} kg) with carrier_recoil = true"),
+                );
+            }
+        })
+    }
+}
+
+impl MarsConfig {
+    /// Positive μ and radius, a small J2, a non-zero rotation period.
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.mu_m3_s2, POSITIVE);
+        check_field!(c, self.radius_m, POSITIVE);
+        check_field!(c, self.j2, Rule::open(-0.1, 0.1, "finite with |J2| < 0.1"));
+        let period = self.rotation_period_days;
+        let allowed = "finite and non-zero (negative = retrograde)";
+        c.require("rotation_period_days", period, period != 0.0, allowed);
+    }
+}
+
+impl AtmosphereConfig {
+    /// The exponential model's constants: positive density and scale height, a finite
+    /// reference altitude below the top.
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.rho0_kg_m3, POSITIVE);
+        check_field!(c, self.ref_altitude_m, Rule::FINITE);
+        check_field!(c, self.scale_height_m, POSITIVE);
+        let above_ref = Rule::above(self.ref_altitude_m, "finite and above ref_altitude_m");
+        check_field!(c, self.top_altitude_m, above_ref);
+    }
+}
+
+/// A central entry above the surface, descending, at a latitude in (-90, 90).
+fn entry_into(mut c: Checks, e: &EntryInterface) {
+    check_field!(c, e.altitude_m, POSITIVE);
+    let latitude = Rule::open(-90.0, 90.0, "finite, within (-90, 90)");
+    check_field!(c, e.lat_deg, latitude);
+    check_field!(c, e.lon_deg, Rule::FINITE);
+    check_field!(c, e.speed_m_s, POSITIVE);
+    let descending = Rule::open(-90.0, 0.0, "finite, within (-90, 0) (descending)");
+    check_field!(c, e.fpa_deg, descending);
+    check_field!(c, e.heading_deg, Rule::FINITE);
+}
+
+impl VehicleConfig {
+    /// A positive ballistic coefficient, |L/D| < 5, a finite bank angle.
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.beta_kg_m2, POSITIVE);
+        let lift = Rule::open(-5.0, 5.0, "finite with |L/D| < 5");
+        check_field!(c, self.lift_to_drag, lift);
+        check_field!(c, self.bank_deg, Rule::FINITE);
+    }
+}
+
+impl IntegratorConfig {
+    /// Positive tolerances and steps, events to at most 1 ms.
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.rtol, RTOL);
+        check_field!(c, self.atol_position_m, POSITIVE);
+        check_field!(c, self.atol_velocity_m_s, POSITIVE);
+        check_field!(c, self.max_step_s, POSITIVE);
+        let allowed = "finite, within (0, 1e-3] (events to <= 1 ms)";
+        let events = Rule::left_open(0.0, 1e-3, allowed);
+        check_field!(c, self.event_time_tol_s, events);
+        check_field!(c, self.max_flight_days, POSITIVE);
+    }
+}
+
+impl SweepConfig {
+    /// At least one sweep, positive speeds, separations within (0, 100] days.
+    fn validate_into(&self, mut c: Checks) {
+        if self.speeds_cm_s.is_empty() && self.separations_days.is_empty() {
+            let message = "speeds_cm_s and separations_days cannot both be empty";
+            c.push("speeds_cm_s", message);
         }
-        let e = &self.entry;
-        check(
-            &mut v,
-            "entry.altitude_m",
-            e.altitude_m,
-            e.altitude_m > 0.0,
-            "finite and > 0",
-        );
-        check(
-            &mut v,
-            "entry.lat_deg",
-            e.lat_deg,
-            e.lat_deg.abs() < 90.0,
-            "finite, within (-90, 90)",
-        );
-        check(&mut v, "entry.lon_deg", e.lon_deg, true, "finite");
-        check(
-            &mut v,
-            "entry.speed_m_s",
-            e.speed_m_s,
-            e.speed_m_s > 0.0,
-            "finite and > 0",
-        );
-        check(
-            &mut v,
-            "entry.fpa_deg",
-            e.fpa_deg,
-            e.fpa_deg > -90.0 && e.fpa_deg < 0.0,
-            "finite, within (-90, 0) (descending)",
-        );
-        check(&mut v, "entry.heading_deg", e.heading_deg, true, "finite");
-        for (name, c) in [
-            ("probe", &self.probe),
-            (
-                "carrier",
-                &VehicleConfig {
-                    beta_kg_m2: self.carrier.beta_kg_m2,
-                    lift_to_drag: self.carrier.lift_to_drag,
-                    bank_deg: self.carrier.bank_deg,
-                },
-            ),
-        ] {
-            check(
-                &mut v,
-                &format!("{name}.beta_kg_m2"),
-                c.beta_kg_m2,
-                c.beta_kg_m2 > 0.0,
-                "finite and > 0",
-            );
-            check(
-                &mut v,
-                &format!("{name}.lift_to_drag"),
-                c.lift_to_drag,
-                c.lift_to_drag.abs() < 5.0,
-                "finite with |L/D| < 5",
-            );
-            check(
-                &mut v,
-                &format!("{name}.bank_deg"),
-                c.bank_deg,
-                true,
-                "finite",
-            );
+        for (k, x) in self.speeds_cm_s.iter().enumerate() {
+            c.check(format!("speeds_cm_s[{k}]"), *x, POSITIVE);
         }
-        let i = &self.integrator;
-        check(
-            &mut v,
-            "integrator.rtol",
-            i.rtol,
-            i.rtol > 0.0 && i.rtol < 1e-2,
-            "finite, within (0, 1e-2)",
-        );
-        check(
-            &mut v,
-            "integrator.atol_position_m",
-            i.atol_position_m,
-            i.atol_position_m > 0.0,
-            "finite and > 0",
-        );
-        check(
-            &mut v,
-            "integrator.atol_velocity_m_s",
-            i.atol_velocity_m_s,
-            i.atol_velocity_m_s > 0.0,
-            "finite and > 0",
-        );
-        check(
-            &mut v,
-            "integrator.max_step_s",
-            i.max_step_s,
-            i.max_step_s > 0.0,
-            "finite and > 0",
-        );
-        check(
-            &mut v,
-            "integrator.event_time_tol_s",
-            i.event_time_tol_s,
-            i.event_time_tol_s > 0.0 && i.event_time_tol_s <= 1e-3,
-            "finite, within (0, 1e-3] (events to <= 1 ms)",
-        );
-        check(
-            &mut v,
-            "integrator.max_flight_days",
-            i.max_flight_days,
-            i.max_flight_days > 0.0,
-            "finite and > 0",
-        );
-        let s = &self.sweep;
-        if s.speeds_cm_s.is_empty() && s.separations_days.is_empty() {
-            v.push(Invalid::new(
-                "sweep.speeds_cm_s",
-                "speeds_cm_s and separations_days cannot both be empty",
-            ));
+        for (k, x) in self.separations_days.iter().enumerate() {
+            c.check(format!("separations_days[{k}]"), *x, DAYS);
         }
-        for (k, x) in s.speeds_cm_s.iter().enumerate() {
-            check(
-                &mut v,
-                &format!("sweep.speeds_cm_s[{k}]"),
-                *x,
-                *x > 0.0,
-                "finite and > 0",
-            );
+        check_field!(c, self.speeds_separation_days, DAYS);
+        check_field!(c, self.separations_speed_cm_s, POSITIVE);
+    }
+}
+
+impl PairConfig {
+    /// An offset from the central site under 5000 km each way, a distinct CSV-safe name
+    /// (`earlier`: the pairs before this one).
+    fn validate_into(&self, mut c: Checks, earlier: &[PairConfig]) {
+        let down = Rule::open(-5000.0, 5000.0, "finite, |d| < 5000 km");
+        check_field!(c, self.downrange_km, down);
+        let cross = Rule::open(-5000.0, 5000.0, "finite, |c| < 5000 km");
+        check_field!(c, self.crossrange_km, cross);
+        if self.downrange_km == 0.0 && self.crossrange_km == 0.0 {
+            c.push("", "a pair needs a non-zero offset from the central site");
         }
-        for (k, x) in s.separations_days.iter().enumerate() {
-            check(
-                &mut v,
-                &format!("sweep.separations_days[{k}]"),
-                *x,
-                *x > 0.0 && *x <= 100.0,
-                "finite, within (0, 100] days",
-            );
+        if self.name.trim().is_empty() || self.name.contains([',', '"']) {
+            c.push("name", "must be non-empty, without commas or quotes");
         }
-        check(
-            &mut v,
-            "sweep.speeds_separation_days",
-            s.speeds_separation_days,
-            s.speeds_separation_days > 0.0 && s.speeds_separation_days <= 100.0,
-            "finite, within (0, 100] days",
-        );
-        check(
-            &mut v,
-            "sweep.separations_speed_cm_s",
-            s.separations_speed_cm_s,
-            s.separations_speed_cm_s > 0.0,
-            "finite and > 0",
-        );
-        self.design.validate_into(&mut v);
-        self.mc.validate_into(&mut v, self.atmosphere.model);
-        let probes_mass = 2.0 * self.design.pairs.len() as f64 * self.mc.probe_mass_kg;
-        if self.mc.carrier_recoil && self.mc.carrier_mass_kg <= probes_mass {
-            v.push(Invalid::new(
-                "mc.carrier_mass_kg",
-                format!("must exceed the mass of all probes ({probes_mass} kg) with carrier_recoil = true"),
-            ));
+        if earlier.iter().any(|q| q.name == self.name) {
+            c.push("name", format!("`{}` is used by another pair", self.name));
         }
-        v
+    }
+}
+
+impl DemoConfig {
+    /// Fig. 3: a separation time, a circle of (0, 30) deg, 1 to 3600 targets, finite headings.
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.separation_days, DAYS);
+        let radius = Rule::open(0.0, 30.0, "finite, within (0, 30)");
+        check_field!(c, self.radius_deg, radius);
+        let targets = (1..=3600).contains(&self.targets);
+        c.require("targets", self.targets, targets, "within [1, 3600]");
+        if self.headings_deg.is_empty() {
+            let message = "needs at least one entry heading (e.g. [90.0, 0.0])";
+            c.push("headings_deg", message);
+        }
+        for (k, h) in self.headings_deg.iter().enumerate() {
+            c.check(format!("headings_deg[{k}]"), *h, Rule::FINITE);
+        }
+    }
+}
+
+impl LinearityConfig {
+    /// Fig. 4: a separation time, a positive step, at most 10000 steps up to 90 deg.
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.separation_days, DAYS);
+        check_field!(c, self.step_deg, POSITIVE);
+        let (step, max) = (self.step_deg, self.max_offset_deg);
+        let ok = max >= step && max <= 90.0 && max / step <= 10_000.0;
+        let allowed = "finite, within [step_deg, 90] and at most 10000 steps";
+        c.require("max_offset_deg", max, ok, allowed);
     }
 }
 
 impl DesignConfig {
-    fn validate_into(&self, v: &mut Vec<Invalid>) {
-        let d = self;
-        check(
-            v,
-            "design.jettison_speed_m_s",
-            d.jettison_speed_m_s,
-            d.jettison_speed_m_s > 0.0,
-            "finite and > 0",
-        );
-        let [lo, hi] = d.bracket_days;
+    /// `target design` inputs: positive speeds, steps and tolerances, a jettison bracket
+    /// within (0, 100] days, the pairs, the Fig. 3 and Fig. 4 studies.
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.jettison_speed_m_s, POSITIVE);
+        let [lo, hi] = self.bracket_days;
         if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo && hi <= 100.0) {
-            v.push(Invalid::new(
-                "design.bracket_days",
+            c.push(
+                "bracket_days",
                 format!("must be [lo, hi] days with 0 < lo < hi <= 100 (got [{lo}, {hi}])"),
-            ));
+            );
         }
-        if d.curve_points < 2 || d.curve_points > 10_000 {
-            v.push(Invalid::new(
-                "design.curve_points",
-                format!("must be within [2, 10000] (got {})", d.curve_points),
-            ));
-        }
-        check(
-            v,
-            "design.root_tol_s",
-            d.root_tol_s,
-            d.root_tol_s > 0.0,
-            "finite and > 0",
-        );
-        check(
-            v,
-            "design.jacobian_step_m_s",
-            d.jacobian_step_m_s,
-            d.jacobian_step_m_s > 0.0 && d.jacobian_step_m_s <= 0.1,
-            "finite, within (0, 0.1]",
-        );
-        check(
-            v,
-            "design.rtol",
-            d.rtol,
-            d.rtol > 0.0 && d.rtol < 1e-2,
-            "finite, within (0, 1e-2)",
-        );
-        check(
-            v,
-            "design.atol_position_m",
-            d.atol_position_m,
-            d.atol_position_m > 0.0,
-            "finite and > 0",
-        );
-        check(
-            v,
-            "design.atol_velocity_m_s",
-            d.atol_velocity_m_s,
-            d.atol_velocity_m_s > 0.0,
-            "finite and > 0",
-        );
-        check(
-            v,
-            "design.refine_tol_m",
-            d.refine_tol_m,
-            d.refine_tol_m > 0.0,
-            "finite and > 0",
-        );
-        if d.refine_max_iterations == 0 || d.refine_max_iterations > 1000 {
-            v.push(Invalid::new(
-                "design.refine_max_iterations",
-                format!("must be within [1, 1000] (got {})", d.refine_max_iterations),
-            ));
-        }
-        if d.pairs.is_empty() {
-            v.push(Invalid::new(
-                "design.pairs",
+        let n = self.curve_points;
+        let points = (2..=10_000).contains(&n);
+        c.require("curve_points", n, points, "within [2, 10000]");
+        check_field!(c, self.root_tol_s, POSITIVE);
+        let step = Rule::left_open(0.0, 0.1, "finite, within (0, 0.1]");
+        check_field!(c, self.jacobian_step_m_s, step);
+        check_field!(c, self.rtol, RTOL);
+        check_field!(c, self.atol_position_m, POSITIVE);
+        check_field!(c, self.atol_velocity_m_s, POSITIVE);
+        check_field!(c, self.refine_tol_m, POSITIVE);
+        let n = self.refine_max_iterations;
+        let iterations = (1..=1000).contains(&n);
+        c.require("refine_max_iterations", n, iterations, "within [1, 1000]");
+        if self.pairs.is_empty() {
+            c.push(
+                "pairs",
                 "needs at least one pair ([[design.pairs]] with name, downrange_km, crossrange_km)",
-            ));
-        }
-        for (k, p) in d.pairs.iter().enumerate() {
-            check(
-                v,
-                &format!("design.pairs[{k}].downrange_km"),
-                p.downrange_km,
-                p.downrange_km.abs() < 5000.0,
-                "finite, |d| < 5000 km",
-            );
-            check(
-                v,
-                &format!("design.pairs[{k}].crossrange_km"),
-                p.crossrange_km,
-                p.crossrange_km.abs() < 5000.0,
-                "finite, |c| < 5000 km",
-            );
-            if p.downrange_km == 0.0 && p.crossrange_km == 0.0 {
-                v.push(Invalid::new(
-                    format!("design.pairs[{k}]"),
-                    "a pair needs a non-zero offset from the central site",
-                ));
-            }
-            if p.name.trim().is_empty() || p.name.contains([',', '"']) {
-                v.push(Invalid::new(
-                    format!("design.pairs[{k}].name"),
-                    "must be non-empty, without commas or quotes",
-                ));
-            }
-            if d.pairs[..k].iter().any(|q| q.name == p.name) {
-                v.push(Invalid::new(
-                    format!("design.pairs[{k}].name"),
-                    format!("`{}` is used by another pair", p.name),
-                ));
-            }
-        }
-        let dm = &d.demo;
-        check(
-            v,
-            "design.demo.separation_days",
-            dm.separation_days,
-            dm.separation_days > 0.0 && dm.separation_days <= 100.0,
-            "finite, within (0, 100] days",
-        );
-        check(
-            v,
-            "design.demo.radius_deg",
-            dm.radius_deg,
-            dm.radius_deg > 0.0 && dm.radius_deg < 30.0,
-            "finite, within (0, 30)",
-        );
-        if dm.targets == 0 || dm.targets > 3600 {
-            v.push(Invalid::new(
-                "design.demo.targets",
-                format!("must be within [1, 3600] (got {})", dm.targets),
-            ));
-        }
-        if dm.headings_deg.is_empty() {
-            v.push(Invalid::new(
-                "design.demo.headings_deg",
-                "needs at least one entry heading (e.g. [90.0, 0.0])",
-            ));
-        }
-        for (k, h) in dm.headings_deg.iter().enumerate() {
-            check(
-                v,
-                &format!("design.demo.headings_deg[{k}]"),
-                *h,
-                true,
-                "finite",
             );
         }
-        let l = &d.linearity;
-        check(
-            v,
-            "design.linearity.separation_days",
-            l.separation_days,
-            l.separation_days > 0.0 && l.separation_days <= 100.0,
-            "finite, within (0, 100] days",
-        );
-        check(
-            v,
-            "design.linearity.step_deg",
-            l.step_deg,
-            l.step_deg > 0.0,
-            "finite and > 0",
-        );
-        check(
-            v,
-            "design.linearity.max_offset_deg",
-            l.max_offset_deg,
-            l.max_offset_deg >= l.step_deg
-                && l.max_offset_deg <= 90.0
-                && l.max_offset_deg / l.step_deg <= 10_000.0,
-            "finite, within [step_deg, 90] and at most 10000 steps",
-        );
+        for (k, p) in self.pairs.iter().enumerate() {
+            p.validate_into(c.section(format!("pairs[{k}]")), &self.pairs[..k]);
+        }
+        self.demo.validate_into(c.section("demo"));
+        self.linearity.validate_into(c.section("linearity"));
     }
 }
 
 impl McConfig {
-    fn validate_into(&self, v: &mut Vec<Invalid>, model: AtmosphereModel) {
-        let m = self;
-        if m.trials == 0 || m.trials > 10_000_000 {
-            v.push(Invalid::new(
-                "mc.trials",
-                format!("must be within [1, 10000000] (got {})", m.trials),
-            ));
-        }
-        check(
-            v,
-            "mc.fpa_3sigma_deg",
-            m.fpa_3sigma_deg,
-            (0.0..10.0).contains(&m.fpa_3sigma_deg),
-            "finite, within [0, 10)",
-        );
-        check(
-            v,
-            "mc.speed_3sigma_m_s",
-            m.speed_3sigma_m_s,
-            (0.0..1000.0).contains(&m.speed_3sigma_m_s),
-            "finite, within [0, 1000)",
-        );
-        check(
-            v,
-            "mc.beta_uniform_fraction",
-            m.beta_uniform_fraction,
-            (0.0..1.0).contains(&m.beta_uniform_fraction),
-            "finite, within [0, 1)",
-        );
-        check(
-            v,
-            "mc.vj_uniform_fraction",
-            m.vj_uniform_fraction,
-            (0.0..1.0).contains(&m.vj_uniform_fraction),
-            "finite, within [0, 1)",
-        );
-        marsnet_atmosphere::dispersion::validate_into(v, m.atmosphere, &m.ensembles, &m.kl_model);
-        if m.atmosphere != AtmosphereDispersion::None && model != AtmosphereModel::Table {
-            v.push(Invalid::new(
-                "mc.atmosphere",
+    /// `target mc` inputs: trial counts, dispersions, the atmosphere dispersion's keys (a
+    /// density dispersion needs the tabulated atmosphere `model`), positive masses.
+    fn validate_into(&self, mut c: Checks, model: AtmosphereModel) {
+        let trials = (1..=10_000_000).contains(&self.trials);
+        c.require("trials", self.trials, trials, "within [1, 10000000]");
+        let fpa = Rule::right_open(0.0, 10.0, "finite, within [0, 10)");
+        check_field!(c, self.fpa_3sigma_deg, fpa);
+        let speed = Rule::right_open(0.0, 1000.0, "finite, within [0, 1000)");
+        check_field!(c, self.speed_3sigma_m_s, speed);
+        check_field!(c, self.beta_uniform_fraction, FRACTION);
+        check_field!(c, self.vj_uniform_fraction, FRACTION);
+        let (kind, ensembles, kl_model) = (self.atmosphere, &self.ensembles, &self.kl_model);
+        dispersion::validate_into(c.problems(), kind, ensembles, kl_model);
+        if self.atmosphere != AtmosphereDispersion::None && model != AtmosphereModel::Table {
+            c.push(
+                "atmosphere",
                 "density dispersions need a tabulated nominal atmosphere (atmosphere.model = \"table\"), or set mc.atmosphere = \"none\"",
-            ));
+            );
         }
-        check(
-            v,
-            "mc.probe_mass_kg",
-            m.probe_mass_kg,
-            m.probe_mass_kg > 0.0,
-            "finite and > 0",
-        );
-        check(
-            v,
-            "mc.carrier_mass_kg",
-            m.carrier_mass_kg,
-            m.carrier_mass_kg > 0.0,
-            "finite and > 0",
-        );
-        if m.decompose_trials > 1_000_000 {
-            v.push(Invalid::new(
-                "mc.decompose_trials",
-                format!("must be at most 1000000 (got {})", m.decompose_trials),
-            ));
-        }
+        check_field!(c, self.probe_mass_kg, POSITIVE);
+        check_field!(c, self.carrier_mass_kg, POSITIVE);
+        let n = self.decompose_trials;
+        c.require("decompose_trials", n, n <= 1_000_000, "at most 1000000");
     }
 }
 

@@ -4,18 +4,16 @@
 mod common;
 
 use marsnet_probes::mc;
-use marsnet_stats::Shard;
+use marsnet_stats::{Shard, thread_pool};
 
 #[test]
 fn determinism_threads_and_shards_give_identical_records_and_results() {
     let mut sc = common::cerberus();
     sc.mc.trials = 24;
     let run_with = |threads: usize, shard: Shard| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .expect("pool");
-        pool.install(|| common::run_mc(&sc, shard))
+        thread_pool(threads)
+            .expect("pool")
+            .install(|| common::run_mc(&sc, shard))
     };
     let (one_design, one) = run_with(1, Shard::whole());
     let (_, two) = run_with(2, Shard::whole());

@@ -12,14 +12,14 @@
 //! ```
 //!
 //! Analyses define their scenario as a serde struct with `#[serde(default, deny_unknown_fields)]`
-//! and implement [`Validate`] for value ranges.
+//! and implement [`Validate`] for value ranges, one line per check on a [`Checks`] collector.
 //!
 //! Numeric table files (atmosphere tables, antenna patterns) are read by [`table`]: one reader
 //! with the same located errors (file, line, column, what is allowed) and a file-size cap.
 //!
 //! Modules: `load` (layering), `overrides` (`--set`), `locate` (key → line), `validate`
-//! ([`Validate`], [`Invalid`], [`check`]), `embedded` (compiled-in scenarios), `error`,
-//! [`table`] (numeric text tables).
+//! ([`Validate`], [`Invalid`], [`Checks`], [`Rule`], [`resolve_path`]), `embedded` (compiled-in
+//! scenarios), `error`, [`table`] (numeric text tables).
 
 mod embedded;
 mod error;
@@ -31,8 +31,8 @@ mod validate;
 
 pub use embedded::{EmbeddedScenario, embedded, embedded_for, embedded_scenarios};
 pub use error::ScenarioError;
-pub use load::{Loaded, Origin, Source, load};
+pub use load::{Loaded, Origin, Source, load, unsigned_at};
 pub use locate::line_of_key;
 pub use overrides::{Override, OverrideError};
 pub use table::{ReadError, TableError, TableLayout, TextTable};
-pub use validate::{Invalid, Validate, check};
+pub use validate::{CheckedValue, Checks, Invalid, Rule, Validate, check, resolve_path};

@@ -84,6 +84,20 @@ pub struct Loaded<T> {
     pub base_dir: Option<PathBuf>,
 }
 
+/// The non-negative integer at the dotted `key` (`mc.trials`) of a scenario as it serialises;
+/// `None` when the key is absent, holds anything else, or the scenario does not serialise to
+/// a TOML table.
+pub fn unsigned_at<T: Serialize>(scenario: &T, key: &str) -> Option<u64> {
+    let root = Table::try_from(scenario).ok()?;
+    let mut parts = key.split('.');
+    let last = parts.next_back()?;
+    let mut t = &root;
+    for p in parts {
+        t = t.get(p)?.as_table()?;
+    }
+    u64::try_from(t.get(last)?.as_integer()?).ok()
+}
+
 fn file_error(source: &Source, err: &toml::de::Error) -> ScenarioError {
     let line = err.span().map(|s| line_of_offset(&source.text, s.start));
     ScenarioError::File {

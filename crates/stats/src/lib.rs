@@ -94,7 +94,7 @@ pub use histogram::Histogram;
 pub use mvn::MultivariateNormal;
 pub use normal::{normal_cdf, normal_outside};
 pub use percentile::{percentile, percentiles};
-pub use runner::{ProgressOptions, Shard, run_trials};
+pub use runner::{ProgressOptions, Shard, run_trials, thread_pool};
 pub use sensitivity::{first_order_saltelli, total_effect_jansen};
 pub use stream::TrialStream;
 pub use summary::Summary;

@@ -261,6 +261,15 @@ fn progress_bar(total: u64, options: &ProgressOptions) -> ProgressBar {
     bar
 }
 
+/// A rayon pool of `threads` workers: runs whose thread count is part of the experiment
+/// (determinism tests across thread counts, benchmarks on a fixed number of cores).
+///
+/// # Errors
+/// rayon's error when the workers cannot be started.
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build()
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -278,10 +287,7 @@ mod tests {
     }
 
     fn pool(threads: usize) -> rayon::ThreadPool {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
+        thread_pool(threads).unwrap()
     }
 
     fn bits(v: &[(u64, f64)]) -> Vec<(u64, u64)> {

@@ -59,7 +59,7 @@
 //! for |ΔV| = 0 (it still consumes its three normals, keeping streams aligned).
 //! [`GatesModel::sigmas_1sigma`] is the plain formula.
 
-use marsnet_scenario::{Invalid, check};
+use marsnet_scenario::{Checks, Invalid, Rule, check_field};
 use marsnet_stats::TrialStream;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -204,47 +204,27 @@ impl GatesModel {
     /// 3σ values and at least one knot, each with dV ≥ 0 strictly increasing and a finite
     /// percent ≥ 0.
     pub fn validate(&self, prefix: &str, out: &mut Vec<Invalid>) {
-        for (name, value) in [
-            (
-                "fixed_magnitude_3sigma_m_s",
-                self.fixed_magnitude_3sigma_m_s,
-            ),
-            (
-                "proportional_magnitude_3sigma_percent",
-                self.proportional_magnitude_3sigma_percent,
-            ),
-            ("fixed_pointing_3sigma_m_s", self.fixed_pointing_3sigma_m_s),
-        ] {
-            check(
-                out,
-                &format!("{prefix}.{name}"),
-                value,
-                value >= 0.0,
-                "finite and >= 0",
-            );
-        }
+        let mut c = Checks::at(out, prefix);
+        let sigma = Rule::non_negative("finite and >= 0");
+        check_field!(c, self.fixed_magnitude_3sigma_m_s, sigma);
+        check_field!(c, self.proportional_magnitude_3sigma_percent, sigma);
+        check_field!(c, self.fixed_pointing_3sigma_m_s, sigma);
         let knots = &self.proportional_pointing_knots;
-        let key = format!("{prefix}.proportional_pointing_knots");
         if knots.is_empty() {
-            out.push(Invalid::new(
-                key.as_str(),
-                "must hold at least one [dv_m_s, percent] knot",
-            ));
+            let message = "must hold at least one [dv_m_s, percent] knot";
+            c.push("proportional_pointing_knots", message);
             return;
         }
         for (i, &[dv, pct]) in knots.iter().enumerate() {
-            let k = format!("{key}[{i}]");
+            let k = format!("proportional_pointing_knots[{i}]");
             match i.checked_sub(1).map(|j| knots[j][0]) {
-                Some(prev) => check(
-                    out,
-                    &k,
-                    dv,
-                    dv > prev,
-                    &format!("a finite dv_m_s > the previous knot's {prev}"),
-                ),
-                None => check(out, &k, dv, dv >= 0.0, "a finite dv_m_s >= 0"),
+                Some(prev) => {
+                    let allowed = format!("a finite dv_m_s > the previous knot's {prev}");
+                    c.require(&k, dv, dv > prev, &allowed);
+                }
+                None => c.require(&k, dv, dv >= 0.0, "a finite dv_m_s >= 0"),
             }
-            check(out, &k, pct, pct >= 0.0, "a finite percent >= 0");
+            c.require(&k, pct, pct >= 0.0, "a finite percent >= 0");
         }
     }
 }

@@ -183,29 +183,24 @@ fn pow2_recip(x: f64) -> f64 {
     (-e).exp2()
 }
 
+/// Power-of-two scale factors ≈ 1/m of three rows or columns from their largest magnitudes
+/// `m`; a zero row or column is singular.
+fn pow2_scales(amax: [f64; 3]) -> Result<Vector3<f64>, JointError> {
+    if amax.contains(&0.0) {
+        return Err(JointError::Singular);
+    }
+    Ok(Vector3::from(amax.map(pow2_recip)))
+}
+
 /// Inverse of K via row-then-column power-of-two equilibration, with a scale-free
 /// singularity test.
 fn equilibrated_inverse(k: &Matrix3<f64>) -> Result<Matrix3<f64>, JointError> {
     if k.iter().any(|x| !x.is_finite()) {
         return Err(JointError::NonFinite);
     }
-    let mut r = Vector3::zeros();
-    for i in 0..3 {
-        let m = k.row(i).amax();
-        if m == 0.0 {
-            return Err(JointError::Singular);
-        }
-        r[i] = pow2_recip(m);
-    }
+    let r = pow2_scales([0, 1, 2].map(|i| k.row(i).amax()))?;
     let rk = Matrix3::from_diagonal(&r) * k;
-    let mut c = Vector3::zeros();
-    for j in 0..3 {
-        let m = rk.column(j).amax();
-        if m == 0.0 {
-            return Err(JointError::Singular);
-        }
-        c[j] = pow2_recip(m);
-    }
+    let c = pow2_scales([0, 1, 2].map(|j| rk.column(j).amax()))?;
     let a = rk * Matrix3::from_diagonal(&c);
     if a.iter().any(|x| !x.is_finite()) {
         return Err(JointError::Singular); // an extreme (sub-normal) scale
@@ -953,47 +948,20 @@ mod tests {
         nan[(1, 2)] = f64::NAN;
         let mut inf = k;
         inf[(0, 0)] = f64::INFINITY;
-        let cases = [
-            (
-                "zero row K1",
-                JointOptimizer::new(&zero_row, &k).err(),
-                Some(JointError::Singular),
-            ),
-            (
-                "zero row K2",
-                JointOptimizer::new(&k, &zero_row).err(),
-                Some(JointError::Singular),
-            ),
-            (
-                "dependent rows",
-                JointOptimizer::new(&dependent, &k).err(),
-                Some(JointError::Singular),
-            ),
-            (
-                "rank 1",
-                JointOptimizer::new(&k, &rank1).err(),
-                Some(JointError::Singular),
-            ),
-            (
-                "zero",
-                JointOptimizer::new(&Matrix3::zeros(), &k).err(),
-                Some(JointError::Singular),
-            ),
-            (
-                "NaN",
-                JointOptimizer::new(&nan, &k).err(),
-                Some(JointError::NonFinite),
-            ),
-            (
-                "inf",
-                JointOptimizer::new(&k, &inf).err(),
-                Some(JointError::NonFinite),
-            ),
-            (
-                "badly scaled but regular",
-                JointOptimizer::new(&k, &k).err(),
-                None,
-            ),
+        let zero = Matrix3::zeros();
+        let construct = [
+            ("zero row K1", &zero_row, &k, Some(JointError::Singular)),
+            ("zero row K2", &k, &zero_row, Some(JointError::Singular)),
+            ("dependent rows", &dependent, &k, Some(JointError::Singular)),
+            ("rank 1", &k, &rank1, Some(JointError::Singular)),
+            ("zero", &zero, &k, Some(JointError::Singular)),
+            ("NaN", &nan, &k, Some(JointError::NonFinite)),
+            ("inf", &k, &inf, Some(JointError::NonFinite)),
+            ("badly scaled but regular", &k, &k, None),
+        ];
+        let constructed = construct
+            .map(|(name, k1, k2, expected)| (name, JointOptimizer::new(k1, k2).err(), expected));
+        let solved = [
             (
                 "NaN m1",
                 opt.solve(&Vector3::new(f64::NAN, 0.0, 0.0), &m).err(),
@@ -1005,7 +973,7 @@ mod tests {
                 Some(JointError::NonFinite),
             ),
         ];
-        for (name, got, expected) in cases {
+        for (name, got, expected) in constructed.into_iter().chain(solved) {
             println!("{name}: expected {expected:?}, got {got:?}");
             assert_eq!(got, expected, "{name}");
         }

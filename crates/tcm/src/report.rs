@@ -134,6 +134,26 @@ fn fmt_fpa(d: &Delivery, valid: bool) -> String {
     }
 }
 
+/// A Table 6 row: event, location, the ΔV statistics (deterministic, mean, 1σ, 99 %; m/s, 3
+/// decimals) and the executed share.
+fn dv_row(event: &str, location: &str, dv_m_s: [f64; 4], executed: String) -> [String; 7] {
+    let [deterministic, mean, sigma, p99] = dv_m_s.map(|v| format!("{v:.3}"));
+    [
+        event.to_string(),
+        location.to_string(),
+        deterministic,
+        mean,
+        sigma,
+        p99,
+        executed,
+    ]
+}
+
+/// Table 11 cells: P(i), Q(i+1) and P(i) · Q(i+1), 3 decimals in scientific notation.
+fn nnip_cells(p: f64, q: f64, pq: f64) -> [String; 3] {
+    [p, q, pq].map(|v| format!("{v:.3e}"))
+}
+
 /// The Table 6 / Table 10 / Table 11 report of a `tcm mc` run with seed `seed`.
 pub fn mc(r: &McResults, seed: u64) -> String {
     let ctx = &r.context;
@@ -153,26 +173,17 @@ pub fn mc(r: &McResults, seed: u64) -> String {
         ],
     );
     for t in &r.tcms {
-        t6.push([
-            t.name.clone(),
-            t.location.clone(),
-            format!("{:.3}", t.dv_m_s.deterministic),
-            format!("{:.3}", t.dv_m_s.mean),
-            format!("{:.3}", t.dv_m_s.sigma),
-            format!("{:.3}", t.dv_m_s.p99),
+        let dv = &t.dv_m_s;
+        t6.push(dv_row(
+            &t.name,
+            &t.location,
+            [dv.deterministic, dv.mean, dv.sigma, dv.p99],
             format!("{:.1} %", 100.0 * t.executed_fraction),
-        ]);
+        ));
     }
     let tot = &r.total_dv_m_s;
-    t6.push([
-        "Total".to_string(),
-        String::new(),
-        format!("{:.3}", tot.deterministic),
-        format!("{:.3}", tot.mean),
-        format!("{:.3}", tot.sigma),
-        format!("{:.3}", tot.p99),
-        String::new(),
-    ]);
+    let total_dv = [tot.deterministic, tot.mean, tot.sigma, tot.p99];
+    t6.push(dv_row("Total", "", total_dv, String::new()));
     let pct: Vec<String> = tot
         .percentiles
         .iter()
@@ -238,24 +249,13 @@ pub fn mc(r: &McResults, seed: u64) -> String {
         ],
     );
     for (name, e) in [("Launch", &r.launch), ("Injection", &r.injection)] {
-        t11.push([
-            name.to_string(),
-            String::new(),
-            format!("{:.3e}", e.impact_probability),
-            format!("{:.3e}", e.q_next),
-            format!("{:.3e}", e.nnip),
-            String::new(),
-        ]);
+        let [p, q, pq] = nnip_cells(e.impact_probability, e.q_next, e.nnip);
+        t11.push([name.to_string(), String::new(), p, q, pq, String::new()]);
     }
     for t in &r.tcms {
-        t11.push([
-            t.name.clone(),
-            t.location.clone(),
-            format!("{:.3e}", t.impact_probability),
-            format!("{:.3e}", t.q_next),
-            format!("{:.3e}", t.nnip),
-            format!("{:.4}", t.impact_fraction),
-        ]);
+        let [p, q, pq] = nnip_cells(t.impact_probability, t.q_next, t.nnip);
+        let fraction = format!("{:.4}", t.impact_fraction);
+        t11.push([t.name.clone(), t.location.clone(), p, q, pq, fraction]);
     }
     t11.push([
         "Total".to_string(),

@@ -6,7 +6,7 @@
 
 use marsnet_dynamics::lambert::TransferType;
 use marsnet_dynamics::time::{SECONDS_PER_DAY, TimeError, parse_utc, tdb_seconds_j2000};
-use marsnet_scenario::{Invalid, Validate, check};
+use marsnet_scenario::{Checks, Invalid, Rule, Validate, check_field, resolve_path};
 use serde::{Deserialize, Serialize};
 
 use crate::covariance::StateCovariance;
@@ -227,10 +227,11 @@ impl Default for BiasConfig {
 }
 
 /// Number of targets a TCM corrects.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Targets {
     /// B·R, B·T and time (K⁻¹).
+    #[default]
     Three,
     /// B·R, B·T, time free (minimum-norm Kᵀ(KKᵀ)⁻¹).
     Two,
@@ -241,8 +242,8 @@ pub enum Targets {
     Entry,
 }
 
-/// Orbit-determination knowledge error at a TCM, target space, 1σ.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// Orbit-determination knowledge error at a TCM, target space, 1σ (default: no error).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OdConfig {
     /// σ B·R, km.
@@ -260,20 +261,9 @@ pub struct OdConfig {
     pub covariance: Option<StateCovariance>,
 }
 
-impl Default for OdConfig {
-    fn default() -> Self {
-        Self {
-            sigma_b_r_km: 0.0,
-            sigma_b_t_km: 0.0,
-            rho: 0.0,
-            sigma_ltof_s: 0.0,
-            covariance: None,
-        }
-    }
-}
-
-/// One trajectory-correction maneuver of the schedule.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One trajectory-correction maneuver of the schedule (default: unnamed, untimed, three
+/// targets, no OD error, Q(i+1) = 0).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TcmConfig {
     /// Name, e.g. `TCM-1`.
@@ -286,18 +276,6 @@ pub struct TcmConfig {
     pub od: OdConfig,
     /// Q(i+1): probability that the next maneuver is not executed (Table 11).
     pub q_next: f64,
-}
-
-impl Default for TcmConfig {
-    fn default() -> Self {
-        Self {
-            name: String::new(),
-            time: String::new(),
-            targets: Targets::Three,
-            od: OdConfig::default(),
-            q_next: 0.0,
-        }
-    }
 }
 
 fn tcm(name: &str, time: &str, od: [f64; 4], q_next: f64) -> TcmConfig {
@@ -498,358 +476,253 @@ impl TcmScenario {
     }
 }
 
-impl Validate for TcmScenario {
-    fn resolve_paths(&mut self, base: &std::path::Path) {
-        if let Some(f) = &self.ephemeris.spk_file
-            && std::path::Path::new(f).is_relative()
-        {
-            self.ephemeris.spk_file = Some(base.join(f).display().to_string());
+/// Sizes, tolerances and σ's that must be positive.
+const POSITIVE: Rule = Rule::positive("> 0");
+/// σ's and values that may be zero.
+const NON_NEGATIVE: Rule = Rule::non_negative(">= 0");
+/// Probabilities.
+const PROBABILITY: Rule = Rule::closed(0.0, 1.0, "between 0 and 1");
+/// Angles in the B-plane.
+const ANGLE: Rule = Rule::closed(-360.0, 360.0, "between -360 and 360 deg");
+
+impl TrajectoryConfig {
+    /// The numerical set-up: a start distance from 1e4 to 5e7 km, the B-plane evaluation
+    /// 0.05 to 240 h before entry, an ephemeris step up to 48 h, positive tolerances.
+    fn validate_into(&self, mut c: Checks) {
+        let allowed =
+            "from 1e4 to 5e7 km (outside the Earth's sphere of influence, ~9.2e5 km, is best)";
+        check_field!(c, self.start_distance_km, Rule::closed(1e4, 5e7, allowed));
+        let eval = Rule::left_open(0.05, 240.0, "from 0.05 to 240 h");
+        check_field!(c, self.bplane_eval_before_entry_h, eval);
+        let step = Rule::left_open(0.0, 48.0, "> 0 and <= 48 h");
+        check_field!(c, self.ephemeris_step_h, step);
+        check_field!(c, self.tol_b_m, POSITIVE);
+        check_field!(c, self.tol_t_s, POSITIVE);
+    }
+}
+
+impl ConstantsConfig {
+    /// Positive gravitational parameters and radius (Jupiter's may be 0).
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.mu_sun_km3_s2, POSITIVE);
+        check_field!(c, self.mu_earth_km3_s2, POSITIVE);
+        check_field!(c, self.mu_mars_km3_s2, POSITIVE);
+        check_field!(c, self.mars_radius_km, POSITIVE);
+        let jupiter = Rule::non_negative(">= 0 (0 leaves Jupiter out)");
+        check_field!(c, self.mu_jupiter_km3_s2, jupiter);
+    }
+}
+
+impl AimpointConfig {
+    /// Entry above the impact circle and below 2000 km, descending, latitude in (-90, 90).
+    fn validate_into(&self, mut c: Checks) {
+        let allowed = "above aimpoint.impact_altitude_km and below 2000 km";
+        let entry = Rule::open(self.impact_altitude_km, 2000.0, allowed);
+        check_field!(c, self.entry_altitude_km, entry);
+        check_field!(c, self.impact_altitude_km, NON_NEGATIVE);
+        let allowed = "between -89 and 0 deg (entry is descending)";
+        check_field!(c, self.entry_fpa_deg, Rule::open(-89.0, 0.0, allowed));
+        check_field!(c, self.corridor_half_width_deg, POSITIVE);
+        let latitude = Rule::open(-90.0, 90.0, "between -90 and 90 deg");
+        check_field!(c, self.entry_latitude_deg, latitude);
+        if let Some(angle) = self.bplane_angle_deg {
+            c.check("bplane_angle_deg", angle, ANGLE);
         }
     }
+}
 
-    fn validate(&self) -> Vec<Invalid> {
-        let mut out = Vec::new();
+impl InjectionConfig {
+    /// A 1σ ellipse with SMIA <= SMAA, a valid covariance when given, σ's >= 0.
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.smaa_km, POSITIVE);
+        let smia = Rule::left_open(0.0, self.smaa_km, "> 0 and <= injection.smaa_km");
+        check_field!(c, self.smia_km, smia);
+        check_field!(c, self.theta_deg, ANGLE);
+        check_field!(c, self.noncritical_sigma_m_s, NON_NEGATIVE);
+        if let Some(covariance) = &self.covariance {
+            let key = c.key("covariance");
+            covariance.validate(&key, c.problems());
+        }
+        check_field!(c, self.reference_sigma_ltof_days, NON_NEGATIVE);
+    }
+}
+
+impl BiasConfig {
+    /// A finite aimpoint; the selection's probability in (0, 0.5), 0 or 2 to 3600 contour
+    /// points, at most that many statistical points with 100 to 100000 samples each.
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.b_r_km, Rule::FINITE);
+        check_field!(c, self.b_t_km, Rule::FINITE);
+        check_field!(c, self.delta_tca_h, Rule::FINITE);
+        let allowed = "between 0 and 0.5 (exclusive)";
+        check_field!(c, self.selection_probability, Rule::open(0.0, 0.5, allowed));
+        let (points, n) = (self.selection_points, self.selection_statistical_points);
+        let allowed = format!("at most bias.selection_points ({points})");
+        c.require("selection_statistical_points", n, n <= points, &allowed);
+        let samples = self.selection_statistical_samples;
+        let ok = n == 0 || (100..=100_000).contains(&samples);
+        let allowed = "from 100 to 100000";
+        c.require("selection_statistical_samples", samples, ok, allowed);
+        let contour = points != 1 && points <= 3600;
+        c.require("selection_points", points, contour, "0 (off) or 2 to 3600");
+        check_field!(c, self.reference_impact_probability, PROBABILITY);
+    }
+}
+
+impl OdConfig {
+    /// Non-negative σ's, a correlation in (-1, 1).
+    fn validate_into(&self, mut c: Checks) {
+        check_field!(c, self.sigma_b_r_km, NON_NEGATIVE);
+        check_field!(c, self.sigma_b_t_km, NON_NEGATIVE);
+        let correlation = Rule::open(-1.0, 1.0, "between -1 and 1 (exclusive)");
+        check_field!(c, self.rho, correlation);
+        check_field!(c, self.sigma_ltof_s, NON_NEGATIVE);
+    }
+}
+
+impl TcmConfig {
+    /// A name; a time that parses and, given the launch and arrival `epochs` (TDB s), falls
+    /// after launch, before the B-plane evaluation `eval_before_entry_h` before arrival and
+    /// after the `previous` TCM's (updated); the OD σ's; Q(i+1) in [0, 1].
+    fn validate_into(
+        &self,
+        mut c: Checks,
+        epochs: Option<(f64, f64)>,
+        eval_before_entry_h: f64,
+        previous: &mut Option<f64>,
+    ) {
+        if self.name.trim().is_empty() {
+            c.push("name", "must not be empty");
+        }
+        match (RelativeTime::parse(&self.time), epochs) {
+            (Err(e), _) => c.push("time", e.to_string()),
+            (Ok(rt), Some((l, a))) => {
+                // Entry is within minutes of TCA; order is checked on the arrival epoch.
+                let t = rt.resolve(l, a);
+                let eval = a - t_h(eval_before_entry_h);
+                if t <= l || t >= eval {
+                    c.push(
+                        "time",
+                        format!(
+                            "`{}` must fall after launch and before the B-plane evaluation epoch (entry - {} h)",
+                            self.time, eval_before_entry_h
+                        ),
+                    );
+                }
+                if previous.is_some_and(|p| t <= p) {
+                    let message = format!("`{}` must be later than the previous TCM", self.time);
+                    c.push("time", message);
+                }
+                *previous = Some(t);
+            }
+            _ => {}
+        }
+        self.od.validate_into(c.section("od"));
+        check_field!(c, self.q_next, PROBABILITY);
+    }
+}
+
+impl McConfig {
+    /// 2 to 10000000 samples, a finite TCM-2 bias, a minimum burn >= 0, probabilities.
+    fn validate_into(&self, mut c: Checks) {
+        let samples = (2..=10_000_000).contains(&self.samples);
+        c.require("samples", self.samples, samples, "from 2 to 10000000");
+        check_field!(c, self.tcm2_radial_bias_km, Rule::FINITE);
+        check_field!(c, self.min_burn_m_s, NON_NEGATIVE);
+        check_field!(c, self.q_launch, PROBABILITY);
+        check_field!(c, self.q_injection, PROBABILITY);
+    }
+}
+
+impl TcmScenario {
+    /// The SPK file exists; the launch and arrival epochs parse, 30 to 1500 days apart.
+    /// Returns both epochs (TDB s) when they parse.
+    fn epochs_into(&self, c: &mut Checks) -> Option<(f64, f64)> {
         if let Some(f) = &self.ephemeris.spk_file
             && !std::path::Path::new(f).is_file()
         {
-            out.push(Invalid::new(
+            c.push(
                 "ephemeris.spk_file",
                 format!("`{f}` is not a file (give a JPL .bsp kernel, or leave the key out for the embedded VSOP87)"),
-            ));
+            );
         }
-        let t = &self.trajectory;
         let launch = self.launch_tdb_s();
         if let Err(e) = &launch {
-            out.push(Invalid::new("trajectory.launch_utc", e.to_string()));
+            c.push("trajectory.launch_utc", e.to_string());
         }
         let arrival = self.arrival_tdb_s();
         if let Err(e) = &arrival {
-            out.push(Invalid::new("trajectory.arrival_utc", e.to_string()));
+            c.push("trajectory.arrival_utc", e.to_string());
         }
-        if let (Ok(l), Ok(a)) = (&launch, &arrival) {
-            let days = (a - l) / SECONDS_PER_DAY;
-            if !(30.0..=1500.0).contains(&days) {
-                out.push(Invalid::new(
-                    "trajectory.arrival_utc",
-                    format!("must be 30 to 1500 days after launch (got {days:.1} days)"),
-                ));
-            }
-        }
-        check(
-            &mut out,
-            "trajectory.start_distance_km",
-            t.start_distance_km,
-            (1e4..=5e7).contains(&t.start_distance_km),
-            "from 1e4 to 5e7 km (outside the Earth's sphere of influence, ~9.2e5 km, is best)",
-        );
-        check(
-            &mut out,
-            "trajectory.bplane_eval_before_entry_h",
-            t.bplane_eval_before_entry_h,
-            t.bplane_eval_before_entry_h > 0.05 && t.bplane_eval_before_entry_h <= 240.0,
-            "from 0.05 to 240 h",
-        );
-        check(
-            &mut out,
-            "trajectory.ephemeris_step_h",
-            t.ephemeris_step_h,
-            t.ephemeris_step_h > 0.0 && t.ephemeris_step_h <= 48.0,
-            "> 0 and <= 48 h",
-        );
-        check(
-            &mut out,
-            "trajectory.tol_b_m",
-            t.tol_b_m,
-            t.tol_b_m > 0.0,
-            "> 0",
-        );
-        check(
-            &mut out,
-            "trajectory.tol_t_s",
-            t.tol_t_s,
-            t.tol_t_s > 0.0,
-            "> 0",
-        );
-        let c = &self.constants;
-        for (key, v) in [
-            ("constants.mu_sun_km3_s2", c.mu_sun_km3_s2),
-            ("constants.mu_earth_km3_s2", c.mu_earth_km3_s2),
-            ("constants.mu_mars_km3_s2", c.mu_mars_km3_s2),
-            ("constants.mars_radius_km", c.mars_radius_km),
-        ] {
-            check(&mut out, key, v, v > 0.0, "> 0");
-        }
-        check(
-            &mut out,
-            "constants.mu_jupiter_km3_s2",
-            c.mu_jupiter_km3_s2,
-            c.mu_jupiter_km3_s2 >= 0.0,
-            ">= 0 (0 leaves Jupiter out)",
-        );
-        let a = &self.aimpoint;
-        check(
-            &mut out,
-            "aimpoint.entry_altitude_km",
-            a.entry_altitude_km,
-            a.entry_altitude_km > a.impact_altitude_km && a.entry_altitude_km < 2000.0,
-            "above aimpoint.impact_altitude_km and below 2000 km",
-        );
-        check(
-            &mut out,
-            "aimpoint.impact_altitude_km",
-            a.impact_altitude_km,
-            a.impact_altitude_km >= 0.0,
-            ">= 0",
-        );
-        check(
-            &mut out,
-            "aimpoint.entry_fpa_deg",
-            a.entry_fpa_deg,
-            a.entry_fpa_deg < 0.0 && a.entry_fpa_deg > -89.0,
-            "between -89 and 0 deg (entry is descending)",
-        );
-        check(
-            &mut out,
-            "aimpoint.corridor_half_width_deg",
-            a.corridor_half_width_deg,
-            a.corridor_half_width_deg > 0.0,
-            "> 0",
-        );
-        check(
-            &mut out,
-            "aimpoint.entry_latitude_deg",
-            a.entry_latitude_deg,
-            a.entry_latitude_deg.abs() < 90.0,
-            "between -90 and 90 deg",
-        );
-        if let Some(th) = a.bplane_angle_deg {
-            check(
-                &mut out,
-                "aimpoint.bplane_angle_deg",
-                th,
-                th.abs() <= 360.0,
-                "between -360 and 360 deg",
+        let (l, a) = (launch.ok()?, arrival.ok()?);
+        let days = (a - l) / SECONDS_PER_DAY;
+        if !(30.0..=1500.0).contains(&days) {
+            c.push(
+                "trajectory.arrival_utc",
+                format!("must be 30 to 1500 days after launch (got {days:.1} days)"),
             );
         }
-        let i = &self.injection;
-        check(
-            &mut out,
-            "injection.smaa_km",
-            i.smaa_km,
-            i.smaa_km > 0.0,
-            "> 0",
-        );
-        check(
-            &mut out,
-            "injection.smia_km",
-            i.smia_km,
-            i.smia_km > 0.0 && i.smia_km <= i.smaa_km,
-            "> 0 and <= injection.smaa_km",
-        );
-        check(
-            &mut out,
-            "injection.theta_deg",
-            i.theta_deg,
-            i.theta_deg.abs() <= 360.0,
-            "between -360 and 360 deg",
-        );
-        check(
-            &mut out,
-            "injection.noncritical_sigma_m_s",
-            i.noncritical_sigma_m_s,
-            i.noncritical_sigma_m_s >= 0.0,
-            ">= 0",
-        );
-        if let Some(c) = &i.covariance {
-            c.validate("injection.covariance", &mut out);
-        }
-        check(
-            &mut out,
-            "injection.reference_sigma_ltof_days",
-            i.reference_sigma_ltof_days,
-            i.reference_sigma_ltof_days >= 0.0,
-            ">= 0",
-        );
-        let b = &self.bias;
-        for (key, v) in [
-            ("bias.b_r_km", b.b_r_km),
-            ("bias.b_t_km", b.b_t_km),
-            ("bias.delta_tca_h", b.delta_tca_h),
-        ] {
-            check(&mut out, key, v, true, "finite");
-        }
-        check(
-            &mut out,
-            "bias.selection_probability",
-            b.selection_probability,
-            b.selection_probability > 0.0 && b.selection_probability < 0.5,
-            "between 0 and 0.5 (exclusive)",
-        );
-        if b.selection_statistical_points > b.selection_points {
-            out.push(Invalid::new(
-                "bias.selection_statistical_points",
-                format!(
-                    "must be at most bias.selection_points ({}) (got {})",
-                    b.selection_points, b.selection_statistical_points
-                ),
-            ));
-        }
-        if b.selection_statistical_points > 0
-            && !(100..=100_000).contains(&b.selection_statistical_samples)
-        {
-            out.push(Invalid::new(
-                "bias.selection_statistical_samples",
-                format!(
-                    "must be from 100 to 100000 (got {})",
-                    b.selection_statistical_samples
-                ),
-            ));
-        }
-        if b.selection_points == 1 || b.selection_points > 3600 {
-            out.push(Invalid::new(
-                "bias.selection_points",
-                format!("must be 0 (off) or 2 to 3600 (got {})", b.selection_points),
-            ));
-        }
-        check(
-            &mut out,
-            "bias.reference_impact_probability",
-            b.reference_impact_probability,
-            (0.0..=1.0).contains(&b.reference_impact_probability),
-            "between 0 and 1",
-        );
+        Some((l, a))
+    }
+
+    /// At least one TCM, each valid and with a distinct column prefix; the TCM-1/2 joint
+    /// optimization needs two TCMs with the same three targets.
+    fn schedule_into(&self, c: &mut Checks, epochs: Option<(f64, f64)>) {
         if self.tcms.is_empty() {
-            out.push(Invalid::new("tcm", "needs at least one [[tcm]] table"));
+            c.push("tcm", "needs at least one [[tcm]] table");
         }
+        let eval_before_entry_h = self.trajectory.bplane_eval_before_entry_h;
         let mut previous: Option<f64> = None;
         for (k, m) in self.tcms.iter().enumerate() {
-            let key = |f: &str| format!("tcm[{k}].{f}");
-            if m.name.trim().is_empty() {
-                out.push(Invalid::new(key("name"), "must not be empty"));
-            }
-            match (RelativeTime::parse(&m.time), &launch, &arrival) {
-                (Err(e), _, _) => out.push(Invalid::new(key("time"), e.to_string())),
-                (Ok(rt), Ok(l), Ok(a)) => {
-                    // Entry is within minutes of TCA; order is checked on the arrival epoch.
-                    let t = rt.resolve(*l, *a);
-                    let eval = a - t_h(self.trajectory.bplane_eval_before_entry_h);
-                    if t <= *l || t >= eval {
-                        out.push(Invalid::new(
-                            key("time"),
-                            format!(
-                                "`{}` must fall after launch and before the B-plane evaluation epoch (entry - {} h)",
-                                m.time, self.trajectory.bplane_eval_before_entry_h
-                            ),
-                        ));
-                    }
-                    if previous.is_some_and(|p| t <= p) {
-                        out.push(Invalid::new(
-                            key("time"),
-                            format!("`{}` must be later than the previous TCM", m.time),
-                        ));
-                    }
-                    previous = Some(t);
-                }
-                _ => {}
-            }
-            for (f, v, ok, allowed) in [
-                (
-                    "od.sigma_b_r_km",
-                    m.od.sigma_b_r_km,
-                    m.od.sigma_b_r_km >= 0.0,
-                    ">= 0",
-                ),
-                (
-                    "od.sigma_b_t_km",
-                    m.od.sigma_b_t_km,
-                    m.od.sigma_b_t_km >= 0.0,
-                    ">= 0",
-                ),
-                (
-                    "od.rho",
-                    m.od.rho,
-                    m.od.rho.abs() < 1.0,
-                    "between -1 and 1 (exclusive)",
-                ),
-                (
-                    "od.sigma_ltof_s",
-                    m.od.sigma_ltof_s,
-                    m.od.sigma_ltof_s >= 0.0,
-                    ">= 0",
-                ),
-                (
-                    "q_next",
-                    m.q_next,
-                    (0.0..=1.0).contains(&m.q_next),
-                    "between 0 and 1",
-                ),
-            ] {
-                check(&mut out, &key(f), v, ok, allowed);
-            }
+            let s = c.section(format!("tcm[{k}]"));
+            m.validate_into(s, epochs, eval_before_entry_h, &mut previous);
         }
         let mut prefixes = std::collections::HashSet::new();
         for (k, m) in self.tcms.iter().enumerate() {
             let p = column_prefix(&m.name);
             if !p.is_empty() && !prefixes.insert(p.clone()) {
-                out.push(Invalid::new(
+                c.push(
                     format!("tcm[{k}].name"),
                     format!(
                         "`{}` is not distinct from an earlier TCM's name (letters and digits, ignoring case: `{p}`)",
                         m.name
                     ),
-                ));
+                );
             }
         }
         if self.mc.joint_tcm12 {
             if self.tcms.len() < 2 {
-                out.push(Invalid::new(
-                    "mc.joint_tcm12",
-                    "needs at least two TCMs (set it to false)",
-                ));
+                let message = "needs at least two TCMs (set it to false)";
+                c.push("mc.joint_tcm12", message);
             } else if self.tcms[..2].iter().any(|m| m.targets == Targets::Two)
                 || self.tcms[0].targets != self.tcms[1].targets
             {
-                out.push(Invalid::new(
+                c.push(
                     "mc.joint_tcm12",
                     "needs the first two TCMs with the same three targets (both \"three\" or both \"entry\"), or set it to false",
-                ));
+                );
             }
         }
-        self.gates.validate("gates", &mut out);
-        let m = &self.mc;
-        if m.samples < 2 || m.samples > 10_000_000 {
-            out.push(Invalid::new(
-                "mc.samples",
-                format!("must be from 2 to 10000000 (got {})", m.samples),
-            ));
-        }
-        check(
-            &mut out,
-            "mc.tcm2_radial_bias_km",
-            m.tcm2_radial_bias_km,
-            true,
-            "finite",
-        );
-        check(
-            &mut out,
-            "mc.min_burn_m_s",
-            m.min_burn_m_s,
-            m.min_burn_m_s >= 0.0,
-            ">= 0",
-        );
-        for (key, v) in [
-            ("mc.q_launch", m.q_launch),
-            ("mc.q_injection", m.q_injection),
-        ] {
-            check(
-                &mut out,
-                key,
-                v,
-                (0.0..=1.0).contains(&v),
-                "between 0 and 1",
-            );
-        }
-        out
+    }
+}
+
+impl Validate for TcmScenario {
+    fn resolve_paths(&mut self, base: &std::path::Path) {
+        resolve_path(&mut self.ephemeris.spk_file, base);
+    }
+
+    fn validate(&self) -> Vec<Invalid> {
+        Checks::collect(|c| {
+            let epochs = self.epochs_into(c);
+            self.trajectory.validate_into(c.section("trajectory"));
+            self.constants.validate_into(c.section("constants"));
+            self.aimpoint.validate_into(c.section("aimpoint"));
+            self.injection.validate_into(c.section("injection"));
+            self.bias.validate_into(c.section("bias"));
+            self.schedule_into(c, epochs);
+            self.gates.validate("gates", c.problems());
+            self.mc.validate_into(c.section("mc"));
+        })
     }
 }
 

@@ -10,8 +10,7 @@
 //!   histograms and B-plane scatters.
 
 use marsnet_dynamics::ephemeris::TabulatedEphemeris;
-use marsnet_engine::{Context, Outputs, Plan, Study, StudyError, StudyInfo, TrialKeys};
-use marsnet_stats::Shard;
+use marsnet_engine::{Context, Done, Outputs, Run, Study, StudyError, StudyInfo};
 
 use crate::chain::Chain;
 use crate::design::{self, Scope, TcmDesign};
@@ -47,28 +46,21 @@ impl Study for Design {
     type Record = ();
     type Results = DesignSummary;
 
-    fn info(&self) -> StudyInfo {
-        StudyInfo {
-            command: "tcm",
-            subcommand: "design",
-            trials: None,
-        }
-    }
+    const INFO: StudyInfo = StudyInfo::design("tcm", "design");
 
-    fn plan(&self, _: &TcmScenario) -> Option<Plan> {
-        None
-    }
-
-    fn announce(&self, sc: &TcmScenario, scenario_name: &str, _: Shard) -> String {
+    fn announce(&self, ctx: &Context<'_, TcmScenario>) -> String {
+        let sc = ctx.scenario;
         format!(
-            "tcm design: scenario {scenario_name}, launch {}, arrival {}, {} TCMs",
+            "tcm design: scenario {}, launch {}, arrival {}, {} TCMs",
+            ctx.scenario_name,
             sc.trajectory.launch_utc,
             sc.trajectory.arrival_utc,
             sc.tcms.len()
         )
     }
 
-    fn design(&self, sc: &TcmScenario, _: &Context) -> Result<DesignRun, StudyError> {
+    fn design(&self, ctx: &Context<'_, TcmScenario>) -> Result<DesignRun, StudyError> {
+        let sc = ctx.scenario;
         let (eph, launch, arrival) = ephemeris(sc)?;
         let d = selection::run_with(sc, &eph, launch, arrival)
             .map_err(|e| StudyError::analysis("designing the trajectory", e))?;
@@ -78,31 +70,16 @@ impl Study for Design {
         })
     }
 
-    fn trial(&self, _: &TcmScenario, _: &DesignRun, _: u64, _: u64) -> Result<(), StudyError> {
-        Ok(())
-    }
-
-    fn results(
-        &self,
-        sc: &TcmScenario,
-        run: &DesignRun,
-        _: &[()],
-    ) -> Result<DesignSummary, StudyError> {
-        Ok(design_summary(sc, &run.design))
+    fn results(&self, run: Run<'_, Self>, _: &[()]) -> Result<DesignSummary, StudyError> {
+        Ok(design_summary(run.scenario, &run.design.design))
     }
 
     fn report(&self, _: &TcmScenario, results: &DesignSummary) -> String {
         report::design(results).text
     }
 
-    fn write(
-        &self,
-        _: &TcmScenario,
-        run: &DesignRun,
-        results: &DesignSummary,
-        _: &[()],
-        out: &mut Outputs<'_>,
-    ) -> Result<(), StudyError> {
+    fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {
+        let (run, results) = (done.design, done.results);
         let d = &run.design;
         out.csv("tcms.csv", &tables::tcms_csv(results))?;
         out.csv("trajectory.csv", &tables::trajectory_csv(d))?;
@@ -135,36 +112,22 @@ impl Study for Mc {
     type Record = SampleRecord;
     type Results = McResults;
 
-    fn info(&self) -> StudyInfo {
-        StudyInfo {
-            command: "tcm",
-            subcommand: "mc",
-            trials: Some(TrialKeys {
-                label: "samples",
-                count_key: "mc.samples",
-                seed_key: "mc.seed",
-            }),
-        }
-    }
+    const INFO: StudyInfo = StudyInfo::monte_carlo("tcm", "mc", "mc.samples", "mc.seed");
 
-    fn plan(&self, sc: &TcmScenario) -> Option<Plan> {
-        Some(Plan {
-            trials: sc.mc.samples as u64,
-            seed: sc.mc.seed,
-        })
-    }
-
-    fn announce(&self, sc: &TcmScenario, scenario_name: &str, shard: Shard) -> String {
+    fn announce(&self, ctx: &Context<'_, TcmScenario>) -> String {
+        let sc = ctx.scenario;
         format!(
-            "tcm mc: scenario {scenario_name}, {} samples{}, seed {}, TCM-1/2 joint optimization {}",
+            "tcm mc: scenario {}, {} samples{}, seed {}, TCM-1/2 joint optimization {}",
+            ctx.scenario_name,
             sc.mc.samples,
-            marsnet_engine::shard_suffix(shard),
+            ctx.shard_suffix(),
             sc.mc.seed,
             if sc.mc.joint_tcm12 { "on" } else { "off" }
         )
     }
 
-    fn design(&self, sc: &TcmScenario, ctx: &Context) -> Result<McDesign, StudyError> {
+    fn design(&self, ctx: &Context<'_, TcmScenario>) -> Result<McDesign, StudyError> {
+        let sc = ctx.scenario;
         let held = ctx.shard.trials(sc.mc.samples as u64).len();
         if held < 2 {
             return Err(StudyError::input(
@@ -189,39 +152,27 @@ impl Study for Mc {
         })
     }
 
-    fn trial(
-        &self,
-        _: &TcmScenario,
-        d: &McDesign,
-        seed: u64,
-        index: u64,
-    ) -> Result<SampleRecord, StudyError> {
-        mc::sample(&d.chain, seed, index).map_err(|e| {
+    fn trial(&self, run: Run<'_, Self>, seed: u64, index: u64) -> Result<SampleRecord, StudyError> {
+        mc::sample(&run.design.chain, seed, index).map_err(|e| {
             StudyError::analysis(format!("sample {index}: TCM-1/TCM-2 joint optimization"), e)
         })
     }
 
     fn results(
         &self,
-        _: &TcmScenario,
-        d: &McDesign,
+        run: Run<'_, Self>,
         records: &[SampleRecord],
     ) -> Result<McResults, StudyError> {
-        results::results(&d.context, records).map_err(|e| StudyError::analysis("statistics", e))
+        results::results(&run.design.context, records)
+            .map_err(|e| StudyError::analysis("statistics", e))
     }
 
     fn report(&self, sc: &TcmScenario, results: &McResults) -> String {
         report::mc(results, sc.mc.seed)
     }
 
-    fn write(
-        &self,
-        sc: &TcmScenario,
-        _: &McDesign,
-        results: &McResults,
-        records: &[SampleRecord],
-        out: &mut Outputs<'_>,
-    ) -> Result<(), StudyError> {
+    fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {
+        let (sc, results, records) = (done.scenario, done.results, done.records);
         out.csv(
             "samples.csv",
             &tables::samples_csv(&results.context.names, records),

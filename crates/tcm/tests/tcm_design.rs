@@ -46,24 +46,14 @@ fn k_matrices_match_central_finite_differences_of_full_propagation_to_1e_4() {
         let h = 2.0e4 / kb;
         let mut fd = Matrix3::zeros();
         for j in 0..3 {
-            let mut xp = tcm.state;
-            let mut xm = tcm.state;
-            xp[3 + j] += h;
-            xm[3 + j] -= h;
-            let yp = fine
-                .targets(
-                    t_eval,
-                    &fine.propagate(tcm.epoch_tdb_s, &xp, t_eval).expect("+"),
-                )
-                .expect("targets")
-                .0;
-            let ym = fine
-                .targets(
-                    t_eval,
-                    &fine.propagate(tcm.epoch_tdb_s, &xm, t_eval).expect("-"),
-                )
-                .expect("targets")
-                .0;
+            // The targets after a burn of `dv` along velocity axis j at the TCM.
+            let targets_after = |dv: f64, label: &str| {
+                let mut x = tcm.state;
+                x[3 + j] += dv;
+                let end = fine.propagate(tcm.epoch_tdb_s, &x, t_eval).expect(label);
+                fine.targets(t_eval, &end).expect("targets").0
+            };
+            let (yp, ym) = (targets_after(h, "+"), targets_after(-h, "-"));
             fd.set_column(j, &((yp - ym) / (2.0 * h)));
         }
         // Relative error per row (rows have different units): max |ΔK_ij| / max |K_ij|.

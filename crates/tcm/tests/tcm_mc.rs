@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{linear_open, mc_design, quiet, scenario};
+use common::{linear_open, mc_design, on_threads, quiet, scenario};
 use marsnet_scenario::{Source, load};
 use marsnet_stats::Shard;
 use marsnet_tcm::chain::Chain;
@@ -25,28 +25,33 @@ fn lincov_and_monte_carlo_delivery_sigmas_agree_within_3_percent() {
     let t = std::time::Instant::now();
     let run = mc::run(&sc, &d, &trials, &quiet()).expect("mc");
     println!("5000 samples in {:.3?}", t.elapsed());
-    let checks: Vec<Check> = lincov_rows(&run.results.tcms, "")
-        .into_iter()
-        .map(|(case, unit, expected, got)| Check {
-            test: "lincov_and_monte_carlo_delivery_sigmas_agree_within_3_percent",
-            case,
-            truth: "LinCov",
-            unit,
-            expected,
-            got,
-            tolerance: Tolerance::Rel(0.03),
-            decimals: 5,
-        })
-        .collect();
-    verify(&checks);
+    let test = Check {
+        test: "lincov_and_monte_carlo_delivery_sigmas_agree_within_3_percent",
+        ..LINCOV
+    };
+    verify(&lincov_checks(&test, &run.results.tcms, ""));
 }
 
-/// Every delivery σ of `rows` and its LinCov value (printing both), as (case, unit, LinCov,
-/// Monte Carlo); the tests check them within 3 %.
-fn lincov_rows(
+/// A Monte Carlo delivery σ within 3 % of its LinCov value; a test sets `test`, and
+/// [`lincov_checks`] the case and values.
+const LINCOV: Check = Check {
+    test: "",
+    case: String::new(),
+    truth: "LinCov",
+    unit: "",
+    expected: f64::NAN,
+    got: f64::NAN,
+    tolerance: Tolerance::Rel(0.03),
+    decimals: 5,
+};
+
+/// The [`LINCOV`] checks of `test` (a [`LINCOV`] with its test name): every delivery σ of
+/// `rows` and its LinCov value (both printed), case `<TCM><label> <what>`.
+fn lincov_checks(
+    test: &Check,
     rows: &[marsnet_tcm::mc::results::TcmStats],
     label: &str,
-) -> Vec<(String, &'static str, f64, f64)> {
+) -> Vec<Check> {
     let mut out = Vec::new();
     for row in rows {
         let (m, l) = (&row.delivery, &row.lincov);
@@ -61,7 +66,13 @@ fn lincov_rows(
                 row.name,
                 100.0 * (got / want - 1.0)
             );
-            out.push((format!("{}{label} {what}", row.name), unit, want, got));
+            out.push(Check {
+                case: format!("{}{label} {what}", row.name),
+                unit,
+                expected: want,
+                got,
+                ..test.clone()
+            });
         }
     }
     out
@@ -72,16 +83,8 @@ fn same_seed_identical_for_1_and_2_threads_and_for_4_shards_concatenated() {
     let sc = scenario("phoenix-open");
     let d = mc_design(&sc);
     let trials: Vec<u64> = (0..2000).collect();
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("pool")
-        .install(|| mc::run(&sc, &d, &trials, &quiet()).expect("mc"));
-    let two = rayon::ThreadPoolBuilder::new()
-        .num_threads(2)
-        .build()
-        .expect("pool")
-        .install(|| mc::run(&sc, &d, &trials, &quiet()).expect("mc"));
+    let run = || mc::run(&sc, &d, &trials, &quiet()).expect("mc");
+    let (one, two) = (on_threads(1, run), on_threads(2, run));
     assert_eq!(one.records, two.records);
     assert_eq!(one.results, two.results);
     let mut sharded = Vec::new();
@@ -315,16 +318,14 @@ fn covariance_inputs_reproduce_the_ellipse_model_and_agree_with_lincov() {
     }
     let trials: Vec<u64> = (0..5000).collect();
     let run = mc::run(&alt, &d2, &trials, &quiet()).expect("mc");
-    let od = lincov_rows(&run.results.tcms[2..], " (OD state covariance)");
-    checks.extend(od.into_iter().map(|(case, unit, expected, got)| Check {
+    let test = Check {
         test: "covariance_inputs_reproduce_the_ellipse_model_and_agree_with_lincov",
-        case,
-        truth: "LinCov",
-        unit,
-        expected,
-        got,
-        tolerance: Tolerance::Rel(0.03),
-        decimals: 5,
-    }));
+        ..LINCOV
+    };
+    checks.extend(lincov_checks(
+        &test,
+        &run.results.tcms[2..],
+        " (OD state covariance)",
+    ));
     verify(&checks);
 }

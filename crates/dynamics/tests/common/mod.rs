@@ -1,4 +1,5 @@
-//! Shared set-up of the DE421 validation tests: the committed reference table.
+//! Shared set-up of the DE421 validation tests: the committed reference table, the kernel's
+//! path, and an ephemeris's worst differences from the table per body.
 #![allow(dead_code)]
 
 use marsnet_dynamics::ephemeris::{Body, Ephemeris};
@@ -96,4 +97,91 @@ pub fn row_error(eph: &dyn Ephemeris, row: &De421Row) -> RowError {
         dr_m: (r_m - row.r_m).norm(),
         dv_m_s: (v_m_s - row.v_m_s).norm(),
     }
+}
+
+/// The bodies of the reference table, in the order of [`worst_by_body`]'s result.
+pub const TABLE_BODIES: [Body; 2] = [Body::Earth, Body::Mars];
+
+/// The largest difference of one vector quantity from the reference over a set of rows:
+/// `|got − expected|`, and the row's epoch and the two vectors there.
+#[derive(Default)]
+pub struct Largest {
+    /// `|got − expected|` (m or m/s).
+    pub diff: f64,
+    /// TDB Julian date of the row.
+    pub jd: f64,
+    /// The reference vector there.
+    expected: Vector3<f64>,
+    /// The ephemeris's vector there.
+    got: Vector3<f64>,
+}
+
+impl Largest {
+    /// Takes in `got` against `expected` at `jd` (ties: the later one is kept).
+    pub fn add(&mut self, jd: f64, expected: Vector3<f64>, got: Vector3<f64>) {
+        let diff = (got - expected).norm();
+        if diff >= self.diff {
+            *self = Self {
+                diff,
+                jd,
+                expected,
+                got,
+            };
+        }
+    }
+
+    /// The two vectors there, a line each (`  expected {name} = [x, y, z] {unit}`, then `got`),
+    /// with `decimals` decimals.
+    pub fn vectors(&self, name: &str, unit: &str, decimals: usize) -> String {
+        let v = |x: &Vector3<f64>| {
+            format!(
+                "[{:.*}, {:.*}, {:.*}]",
+                decimals, x.x, decimals, x.y, decimals, x.z
+            )
+        };
+        format!(
+            "  expected {name} = {} {unit}\n  got        {name} = {} {unit}",
+            v(&self.expected),
+            v(&self.got)
+        )
+    }
+}
+
+/// The worst position (m) and velocity (m/s) differences from the reference over a set of rows.
+#[derive(Default)]
+pub struct Worst {
+    /// Position.
+    pub r: Largest,
+    /// Velocity.
+    pub v: Largest,
+}
+
+impl Worst {
+    /// Takes in the ephemeris's position `r_m` and velocity `v_m_s` at `row`.
+    pub fn add(&mut self, row: &De421Row, r_m: Vector3<f64>, v_m_s: Vector3<f64>) {
+        self.r.add(row.jd_tdb, row.r_m, r_m);
+        self.v.add(row.jd_tdb, row.v_m_s, v_m_s);
+    }
+}
+
+/// Compares `eph` with every row (printing `header`, then `line(row, error)` per row) and
+/// returns the worst differences for each of [`TABLE_BODIES`].
+pub fn worst_by_body(
+    eph: &dyn Ephemeris,
+    rows: &[De421Row],
+    header: &str,
+    line: impl Fn(&De421Row, &RowError) -> String,
+) -> [Worst; 2] {
+    println!("{header}");
+    let mut worst = [Worst::default(), Worst::default()];
+    for row in rows {
+        let e = row_error(eph, row);
+        println!("{}", line(row, &e));
+        let k = TABLE_BODIES
+            .iter()
+            .position(|b| *b == row.body)
+            .unwrap_or_else(|| panic!("{} is not a body of the table", row.body));
+        worst[k].add(row, e.r_m, e.v_m_s);
+    }
+    worst
 }

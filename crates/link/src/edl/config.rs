@@ -1,11 +1,12 @@
 //! Scenario inputs of the EDL model, with the InSight stand-in defaults.
 
+pub use marsnet_dynamics::entry::{EntryState, VelocityFrame};
+
 use marsnet_dynamics::entry::EntryInterface;
-use marsnet_dynamics::frames::{CartesianState, PlanetRelative};
 use marsnet_dynamics::mars;
 use marsnet_dynamics::trajectory::Tolerances;
 use marsnet_dynamics::{Body, BodyError};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
 /// Mars for the EDL model, the set [`mars::INSIGHT_EDL`]: μ = 42828.37e9 m³/s², R = 3396.19
 /// km, J2 = 1.9555e-3, sidereal rotation at the IAU 2015 rate (period 360°/350.891982443297°
@@ -53,67 +54,9 @@ impl EdlConfigError {
     }
 }
 
-/// The frame in which the entry speed, flight-path angle and heading are given.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum VelocityFrame {
-    /// Inertial velocity (as published for InSight: 5.5 km/s, −12°).
-    Inertial,
-    /// Velocity relative to the rotating planet.
-    PlanetRelative,
-}
-
-/// The entry interface state (t = 0), angles in degrees.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct EntryState {
-    /// Geocentric latitude, deg.
-    pub lat_deg: f64,
-    /// East longitude, deg.
-    pub lon_deg: f64,
-    /// Altitude above the reference sphere, m.
-    pub altitude_m: f64,
-    /// Speed, m/s (in `velocity_frame`).
-    pub speed_m_s: f64,
-    /// Flight-path angle above the local horizontal, deg (negative descending).
-    pub fpa_deg: f64,
-    /// Heading from north toward east, deg.
-    pub heading_deg: f64,
-    /// Frame of speed, flight-path angle and heading.
-    pub velocity_frame: VelocityFrame,
-}
-
-impl EntryState {
-    /// The position and velocity as the shared entry interface state (in `velocity_frame`).
-    pub fn interface(&self) -> EntryInterface {
-        EntryInterface {
-            altitude_m: self.altitude_m,
-            lat_deg: self.lat_deg,
-            lon_deg: self.lon_deg,
-            speed_m_s: self.speed_m_s,
-            fpa_deg: self.fpa_deg,
-            heading_deg: self.heading_deg,
-        }
-    }
-
-    /// The planet-relative entry state (velocity relative to the rotating planet).
-    pub fn planet_relative(&self, body: &Body) -> PlanetRelative {
-        let given = self.interface().planet_relative();
-        match self.velocity_frame {
-            VelocityFrame::PlanetRelative => given,
-            VelocityFrame::Inertial => {
-                // At t = 0 the inertial and planet-fixed axes coincide: v_F = v_I − ω × r.
-                let (r, v_i) = given.to_fixed(body);
-                let v_f = v_i - body.omega_vector().cross(&r);
-                PlanetRelative::from_fixed(body, &r, &v_f)
-            }
-        }
-    }
-
-    /// The inertial Cartesian state at entry (t = 0).
-    pub fn inertial_state(&self, body: &Body) -> CartesianState {
-        self.planet_relative(body).to_inertial(body, 0.0)
-    }
+/// An `[edl.entry]` table: each key optional over the InSight entry state.
+fn entry_over_insight<'de, D: Deserializer<'de>>(d: D) -> Result<EntryState, D::Error> {
+    EntryState::deserialize_over(d, &EdlConfig::insight().entry)
 }
 
 /// Hypersonic aeroshell (70° sphere-cone).
@@ -244,6 +187,7 @@ pub struct EdlConfig {
     /// The planet.
     pub body: Body,
     /// Entry interface state (t = 0).
+    #[serde(deserialize_with = "entry_over_insight")]
     pub entry: EntryState,
     /// Hypersonic aeroshell.
     pub aeroshell: Aeroshell,
@@ -276,12 +220,14 @@ impl EdlConfig {
         Self {
             body: mars_edl_body(),
             entry: EntryState {
-                lat_deg: 2.4536,
-                lon_deg: 124.1155,
-                altitude_m: INSIGHT_ENTRY_RADIUS_M - mars::INSIGHT_EDL.radius_m,
-                speed_m_s: 5_500.0,
-                fpa_deg: -12.0,
-                heading_deg: 80.0,
+                interface: EntryInterface {
+                    lat_deg: 2.4536,
+                    lon_deg: 124.1155,
+                    altitude_m: INSIGHT_ENTRY_RADIUS_M - mars::INSIGHT_EDL.radius_m,
+                    speed_m_s: 5_500.0,
+                    fpa_deg: -12.0,
+                    heading_deg: 80.0,
+                },
                 velocity_frame: VelocityFrame::Inertial,
             },
             aeroshell,
@@ -343,7 +289,7 @@ impl EdlConfig {
         let nonneg = |f, v: f64| value(f, v, v.is_finite() && v >= 0.0, "finite and >= 0");
         let finite = |f, v: f64| value(f, v, v.is_finite(), "finite");
         let order = |field, relation| EdlConfigError::Order { field, relation };
-        let e = &self.entry;
+        let e = &self.entry.interface;
         finite("entry.lat_deg", e.lat_deg)?;
         finite("entry.lon_deg", e.lon_deg)?;
         finite("entry.fpa_deg", e.fpa_deg)?;
@@ -439,7 +385,6 @@ macro_rules! insight_default {
 }
 
 insight_default!(
-    EntryState => entry,
     Aeroshell => aeroshell,
     Parachute => parachute,
     Sequence => sequence,

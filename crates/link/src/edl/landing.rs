@@ -57,8 +57,8 @@ pub fn solve_for_landing_site(
     let run =
         |lat_deg: f64, lon_deg: f64| -> Result<(EdlConfig, EdlTrajectory, [f64; 2]), EdlError> {
             let mut cfg = *template;
-            cfg.entry.lat_deg = lat_deg;
-            cfg.entry.lon_deg = lon_deg;
+            cfg.entry.interface.lat_deg = lat_deg;
+            cfg.entry.interface.lon_deg = lon_deg;
             let tr = fly_edl(&cfg, atmosphere)?;
             let res = [
                 tr.touchdown.lat_rad - site.lat_rad,
@@ -66,7 +66,10 @@ pub fn solve_for_landing_site(
             ];
             Ok((cfg, tr, res))
         };
-    let (mut lat, mut lon) = (template.entry.lat_deg, template.entry.lon_deg);
+    let (mut lat, mut lon) = (
+        template.entry.interface.lat_deg,
+        template.entry.interface.lon_deg,
+    );
     let h = options.fd_step_deg;
     let mut miss = f64::INFINITY;
     for iteration in 0..=options.max_iterations {

@@ -2,9 +2,11 @@
 
 use marsnet_atmosphere::{Atmosphere, DensityTable};
 use marsnet_dynamics::frames::{fixed_to_inertial, inertial_to_fixed, local_une};
-use marsnet_dynamics::integrator::{DenseSegment, Direction, Event, integrate};
+use marsnet_dynamics::integrator::{
+    Direction, Event, IntegrationError, Options, Solution, integrate,
+};
 use marsnet_dynamics::sphere::{LatLon, destination};
-use marsnet_dynamics::{Body, CartesianEom, PlanetRelative, Vehicle};
+use marsnet_dynamics::{Body, CartesianEom, EomError, PlanetRelative, Vehicle};
 use nalgebra::{SVector, Vector3, Vector6};
 
 use super::config::{EdlConfig, ParachuteTrigger, SpeedOfSound};
@@ -62,18 +64,58 @@ impl Air<'_> {
     }
 }
 
-/// Raw samples gathered during integration: (t, inertial state, phase).
-type Raw = Vec<(f64, Vector6<f64>, Phase)>;
+/// Raw output samples (t, inertial state, phase) on the grid k·step: each grid time taken
+/// once, in order.
+struct Samples {
+    step: f64,
+    next_k: u64,
+    raw: Vec<(f64, Vector6<f64>, Phase)>,
+}
 
-/// Sample a dense segment at the output grid k·step not yet taken.
-fn sample(seg: &DenseSegment<6>, step: f64, next_k: &mut u64, phase: Phase, raw: &mut Raw) {
-    loop {
-        let t = *next_k as f64 * step;
-        if t > seg.t_end() {
-            break;
+impl Samples {
+    /// Takes the grid times up to `t_end` not yet taken, with their states from `state`.
+    fn take_until(&mut self, t_end: f64, phase: Phase, state: impl Fn(f64) -> Vector6<f64>) {
+        loop {
+            let t = self.next_k as f64 * self.step;
+            if t > t_end {
+                break;
+            }
+            self.raw.push((t, state(t), phase));
+            self.next_k += 1;
         }
-        raw.push((t, seg.eval(t), phase));
-        *next_k += 1;
+    }
+}
+
+/// The integrated phases of the flight, sampled on one output grid.
+struct Flight {
+    opts: Options<6>,
+    samples: Samples,
+}
+
+impl Flight {
+    /// Integrates one phase from `(t0, y0)` to `t_end` or a terminal event of `events`.
+    fn fly(
+        &mut self,
+        eom: &CartesianEom<'_>,
+        (t0, y0): (f64, Vector6<f64>),
+        t_end: f64,
+        events: &[Event<'_, 6>],
+        phase: Phase,
+    ) -> Result<Solution<6>, IntegrationError<EomError>> {
+        let samples = &mut self.samples;
+        integrate(eom, t0, y0, t_end, &self.opts, events, |seg| {
+            samples.take_until(seg.t_end(), phase, |t| seg.eval(t));
+        })
+    }
+}
+
+/// The end of a phase that must end at its first event (the parachute trigger, the separation
+/// height); `missed` makes the error from the time the integration ended instead.
+fn first_event_time(sol: &Solution<6>, missed: fn(f64) -> EdlError) -> Result<f64, EdlError> {
+    if sol.terminated_by == Some(0) {
+        Ok(sol.t)
+    } else {
+        Err(missed(sol.t))
     }
 }
 
@@ -102,10 +144,14 @@ pub fn fly_edl(config: &EdlConfig, table: &DensityTable) -> Result<EdlTrajectory
     let seq = &config.sequence;
     let surface_r = body.radius_m + seq.surface_altitude_m;
     let separation_r = surface_r + seq.separation_height_m;
-    let opts = config.tolerances.options();
-    let step = config.output_step_s;
-    let mut raw: Raw = Vec::with_capacity(512);
-    let mut next_k = 0u64;
+    let mut flight = Flight {
+        opts: config.tolerances.options(),
+        samples: Samples {
+            step: config.output_step_s,
+            next_k: 0,
+            raw: Vec::with_capacity(512),
+        },
+    };
 
     let impact = move |_t: f64, y: &Vector6<f64>| Vector3::new(y[0], y[1], y[2]).norm() - surface_r;
     let separation =
@@ -124,19 +170,14 @@ pub fn fly_edl(config: &EdlConfig, table: &DensityTable) -> Result<EdlTrajectory
         stop_falling("impact", &impact),
     ];
     let x0 = config.entry.inertial_state(&body);
-    let sol = integrate(
+    let sol = flight.fly(
         &entry_eom,
-        0.0,
-        x0,
+        (0.0, x0),
         config.max_flight_s,
-        &opts,
         &events,
-        |s| sample(s, step, &mut next_k, Phase::Entry, &mut raw),
+        Phase::Entry,
     )?;
-    if sol.terminated_by != Some(0) {
-        return Err(EdlError::NoParachuteDeploy { t_s: sol.t });
-    }
-    let t_chute = sol.t;
+    let t_chute = first_event_time(&sol, |t_s| EdlError::NoParachuteDeploy { t_s })?;
 
     // Phase 2: parachute with the heat shield on, to heat-shield jettison.
     let chute_area = config.parachute.drag_area_m2();
@@ -150,14 +191,12 @@ pub fn fly_edl(config: &EdlConfig, table: &DensityTable) -> Result<EdlTrajectory
         stop_falling("impact", &impact),
     ];
     let t_heatshield = t_chute + seq.heatshield_delay_s;
-    let sol = integrate(
+    let sol = flight.fly(
         &chute_eom(config.aeroshell.entry_mass_kg),
-        t_chute,
-        sol.y,
+        (t_chute, sol.y),
         t_heatshield,
-        &opts,
         &stop_events,
-        |s| sample(s, step, &mut next_k, Phase::Parachute, &mut raw),
+        Phase::Parachute,
     )?;
     if sol.terminated_by.is_some() {
         return Err(EdlError::SequenceOrder(format!(
@@ -167,30 +206,22 @@ pub fn fly_edl(config: &EdlConfig, table: &DensityTable) -> Result<EdlTrajectory
     }
 
     // Phase 3: parachute after heat-shield jettison, to the separation height.
-    let sol = integrate(
+    let sol = flight.fly(
         &chute_eom(config.aeroshell.entry_mass_kg - seq.heatshield_mass_kg),
-        t_heatshield,
-        sol.y,
+        (t_heatshield, sol.y),
         t_heatshield + config.max_flight_s,
-        &opts,
         &stop_events,
-        |s| sample(s, step, &mut next_k, Phase::Parachute, &mut raw),
+        Phase::Parachute,
     )?;
-    if sol.terminated_by != Some(0) {
-        return Err(EdlError::NoSeparation { t_s: sol.t });
-    }
-    let t_sep = sol.t;
+    let t_sep = first_event_time(&sol, |t_s| EdlError::NoSeparation { t_s })?;
 
     // Phase 4: kinematic powered descent.
     let pd = PoweredDescentPath::new(config, t_sep, &sol.y)?;
-    loop {
-        let t = next_k as f64 * step;
-        if t > pd.t_touchdown {
-            break;
-        }
-        raw.push((t, pd.inertial_state(t), Phase::PoweredDescent));
-        next_k += 1;
-    }
+    let mut grid = flight.samples;
+    grid.take_until(pd.t_touchdown, Phase::PoweredDescent, |t| {
+        pd.inertial_state(t)
+    });
+    let mut raw = grid.raw;
     if raw.last().is_none_or(|s| s.0 < pd.t_touchdown) {
         raw.push((
             pd.t_touchdown,

@@ -175,8 +175,8 @@ fn solve_for_landing_site_lands_within_100_m_of_insight() {
     let (lat, lon) = (4.502, 135.623);
     // Start 0.5° south and 1° west of the default (already targeted) entry point.
     let mut template = EdlConfig::insight();
-    template.entry.lat_deg -= 0.5;
-    template.entry.lon_deg -= 1.0;
+    template.entry.interface.lat_deg -= 0.5;
+    template.entry.interface.lon_deg -= 1.0;
     let sol = solve_for_landing_site(
         &template,
         &table(),
@@ -198,8 +198,8 @@ fn solve_for_landing_site_lands_within_100_m_of_insight() {
         sol.trajectory.touchdown.lat_deg(),
         sol.trajectory.touchdown.lon_deg(),
         sol.iterations,
-        sol.entry.lat_deg,
-        sol.entry.lon_deg,
+        sol.entry.interface.lat_deg,
+        sol.entry.interface.lon_deg,
         sol.trajectory.events.touchdown_s
     );
     assert!(miss < 100.0 && (miss - sol.miss_m).abs() < 1e-9);

@@ -218,9 +218,9 @@ impl McSetup {
     /// The dispersed EDL configuration.
     pub fn edl_config(&self, d: &CaseDraws) -> EdlConfig {
         let mut c = self.design.track.edl.config;
-        c.entry.fpa_deg += d.dfpa_deg;
-        c.entry.heading_deg += d.dheading_deg;
-        c.entry.speed_m_s += d.dspeed_m_s;
+        c.entry.interface.fpa_deg += d.dfpa_deg;
+        c.entry.interface.heading_deg += d.dheading_deg;
+        c.entry.interface.speed_m_s += d.dspeed_m_s;
         c.aeroshell.drag_coefficient *= d.aeroshell_cd_factor;
         c.parachute.drag_coefficient *= d.parachute_cd_factor;
         c.parachute.trigger = match c.parachute.trigger {

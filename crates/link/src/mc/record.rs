@@ -10,6 +10,8 @@
 
 use std::fmt::Write as _;
 
+use marsnet_output::csv::number_cell;
+
 use super::case::CaseResult;
 use super::draws::AtmosphereDraw;
 
@@ -28,14 +30,6 @@ pub fn slug(name: &str) -> String {
         .filter(char::is_ascii_alphanumeric)
         .map(|c| c.to_ascii_lowercase())
         .collect()
-}
-
-fn num(v: f64) -> String {
-    if v.is_nan() {
-        String::new()
-    } else {
-        format!("{v}")
-    }
 }
 
 /// The cases.csv header for these assets, orbiter and flyby counts.
@@ -95,35 +89,35 @@ pub fn to_csv(names: &[String], orbiters: usize, flybys: usize, cases: &[CaseRes
         };
         let mut row = vec![
             c.case.to_string(),
-            num(e.parachute_s),
-            num(e.heatshield_s),
-            num(e.legs_s),
-            num(e.lander_separation_s),
-            num(e.touchdown_s),
+            number_cell(e.parachute_s),
+            number_cell(e.heatshield_s),
+            number_cell(e.legs_s),
+            number_cell(e.lander_separation_s),
+            number_cell(e.touchdown_s),
             atm,
-            num(d.dfpa_deg),
-            num(d.dheading_deg),
-            num(d.dspeed_m_s),
-            num(d.dt_entry_s),
-            num(d.aeroshell_cd_factor),
-            num(d.parachute_cd_factor),
-            num(d.trigger_factor),
-            d.roll_deg.map_or(String::new(), num),
-            num(d.wrist_amplitude_deg),
-            d.wrist_phase_deg.map_or(String::new(), num),
+            number_cell(d.dfpa_deg),
+            number_cell(d.dheading_deg),
+            number_cell(d.dspeed_m_s),
+            number_cell(d.dt_entry_s),
+            number_cell(d.aeroshell_cd_factor),
+            number_cell(d.parachute_cd_factor),
+            number_cell(d.trigger_factor),
+            d.roll_deg.map_or(String::new(), number_cell),
+            number_cell(d.wrist_amplitude_deg),
+            d.wrist_phase_deg.map_or(String::new(), number_cell),
         ];
-        row.extend(d.orbiter_dt_s.iter().map(|&v| num(v)));
+        row.extend(d.orbiter_dt_s.iter().map(|&v| number_cell(v)));
         for f in &d.flyby {
-            row.extend([num(f.db_r_km), num(f.db_t_km), num(f.dt_s)]);
+            row.extend([f.db_r_km, f.db_t_km, f.dt_s].map(number_cell));
         }
         for k in 0..names.len() {
             row.extend(
                 c.at_events_dbm[k]
                     .iter()
-                    .map(|v| v.map_or(String::new(), num)),
+                    .map(|v| v.map_or(String::new(), number_cell)),
             );
-            row.push(num(c.min_elevation_1min_deg[k]));
-            row.push(num(c.min_elevation_5min_deg[k]));
+            row.push(number_cell(c.min_elevation_1min_deg[k]));
+            row.push(number_cell(c.min_elevation_5min_deg[k]));
         }
         let _ = writeln!(out, "{}", row.join(","));
     }

@@ -291,35 +291,31 @@ fn phasing_map(dir: &Path, p: &PhasingMap) -> Result<(), PlotError> {
         p.orbiter
     );
     if let Some(w) = &p.window {
-        let edge = |name: String, m: f64, width: u32, dashed: bool| Series {
-            name,
-            points: across(m),
-            style: SeriesStyle::Line {
-                color: Rgb::BLACK,
-                width,
-                dashed,
-            },
-        };
-        series.push(edge(
-            format!(
-                "window {:.2}–{:.2}° (width {:.2}°)",
-                w.min_deg, w.max_deg, w.width_deg
-            ),
-            w.min_deg,
-            3,
-            false,
-        ));
-        series.push(edge(String::new(), w.max_deg, 3, false));
-        series.push(edge(
-            format!(
-                "targetable {:.2}–{:.2}° (±{:.2}° timing)",
-                w.target_min_deg, w.target_max_deg, w.margin_deg
-            ),
-            w.target_min_deg,
-            2,
-            true,
-        ));
-        series.push(edge(String::new(), w.target_max_deg, 2, true));
+        let window = format!(
+            "window {:.2}–{:.2}° (width {:.2}°)",
+            w.min_deg, w.max_deg, w.width_deg
+        );
+        let targetable = format!(
+            "targetable {:.2}–{:.2}° (±{:.2}° timing)",
+            w.target_min_deg, w.target_max_deg, w.margin_deg
+        );
+        for (name, lo, hi, width, dashed) in [
+            (window, w.min_deg, w.max_deg, 3, false),
+            (targetable, w.target_min_deg, w.target_max_deg, 2, true),
+        ] {
+            // Both edges of the span; the legend names it once.
+            for (name, m) in [(name, lo), (String::new(), hi)] {
+                series.push(Series {
+                    name,
+                    points: across(m),
+                    style: SeriesStyle::Line {
+                        color: Rgb::BLACK,
+                        width,
+                        dashed,
+                    },
+                });
+            }
+        }
     } else {
         title.push_str(" — no acceptable window");
     }

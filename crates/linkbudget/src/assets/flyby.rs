@@ -10,7 +10,8 @@
 //! ([`marsnet_dynamics::mars_orientation::mean_pole_unit_icrf`]`(t_p)`), R̂ = Ŝ × T̂, and
 //! B = (B·T) T̂ + (B·R) R̂.
 //!
-//! Hyperbola (the inverse of [`marsnet_dynamics::bplane::bplane`], as in
+//! Hyperbola ([`marsnet_dynamics::bplane::AsymptoteHyperbola`], the inverse of
+//! [`marsnet_dynamics::bplane::bplane`], shared with
 //! [`marsnet_dynamics::bplane::inbound_state_at_radius`]): a = μ/v∞² (here positive),
 //! e = √(1 + (B/a)²), r_p = a(e − 1), p = a(e² − 1); orbit normal ĥ = B̂ × Ŝ; periapsis
 //! direction P̂ = Ŝ/e − √(1 − 1/e²) ĥ × Ŝ, Q̂ = ĥ × P̂. The periapsis state is
@@ -30,6 +31,7 @@
 //!
 //! SI units: m, m/s, s, m³/s².
 
+use marsnet_dynamics::bplane::{self, AsymptoteHyperbola};
 use marsnet_dynamics::conics::{Elements, propagate_kepler, state_from_elements};
 use marsnet_dynamics::mars_orientation::mean_pole_unit_icrf;
 use nalgebra::{Matrix3, Vector3, Vector6};
@@ -170,18 +172,13 @@ impl Flyby {
         let vinf = self.vinf_icrf_m_s.norm();
         let s_hat = self.vinf_icrf_m_s / vinf;
         let pole = mean_pole_unit_icrf(self.periapsis_tdb_s);
-        let sxn = s_hat.cross(&pole);
-        if sxn.norm() <= 1e-12 {
-            return Err(FlybyError::PoleAlongAsymptote);
-        }
-        let t_hat = sxn.normalize();
-        let r_hat = s_hat.cross(&t_hat);
+        let (t_hat, r_hat) =
+            bplane::axes(&s_hat, &pole).map_err(|_| FlybyError::PoleAlongAsymptote)?;
         let b_vec = self.b_t_m * t_hat + self.b_r_m * r_hat;
-        let b = b_vec.norm();
-        let a = mu / (vinf * vinf);
-        let e = (1.0 + (b / a).powi(2)).sqrt();
-        let h_hat = (b_vec / b).cross(&s_hat).normalize();
-        let p_hat = (s_hat / e - (1.0 - 1.0 / (e * e)).sqrt() * h_hat.cross(&s_hat)).normalize();
+        let hyperbola = AsymptoteHyperbola::new(mu, &s_hat, &b_vec, vinf);
+        let (a, e, h_hat) = (hyperbola.a_abs_m, hyperbola.e, hyperbola.h_hat);
+        // The auxiliary-frame rotation below wants the triad orthonormal to the last bit.
+        let p_hat = hyperbola.p_hat.normalize();
         let q_hat = h_hat.cross(&p_hat);
 
         // Auxiliary frame with generic elements; its perifocal triad.

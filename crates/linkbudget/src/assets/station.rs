@@ -220,19 +220,6 @@ impl EarthStation {
         })
     }
 
-    /// Mars's elevation (degrees, above the geodetic horizon) at the station at reception time
-    /// `t_receive_tdb_s` (see [`EarthStation::mars_look`]).
-    ///
-    /// # Errors
-    /// As [`StationError`].
-    pub fn mars_elevation_deg(
-        &self,
-        eph: &dyn Ephemeris,
-        t_receive_tdb_s: f64,
-    ) -> Result<f64, StationError> {
-        Ok(self.mars_look(eph, t_receive_tdb_s)?.elevation_deg)
-    }
-
     /// One-way light time (s) from Mars's centre to the station, for reception at
     /// `t_receive_tdb_s`.
     ///
@@ -413,10 +400,6 @@ mod tests {
             (look.range_m / SPEED_OF_LIGHT_M_S - look.light_time_s).abs() < 2.0 * LIGHT_TIME_TOL_S
         );
         assert_eq!(gb.light_time_s(&eph, t).expect("ok"), look.light_time_s);
-        assert_eq!(
-            gb.mars_elevation_deg(&eph, t).expect("ok"),
-            look.elevation_deg
-        );
         let site = MarsSite::insight().earth_look(&eph, t).expect("ok");
         println!("{site:?}");
         assert!((site.light_time_s - 487.3).abs() < 0.5);

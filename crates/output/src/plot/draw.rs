@@ -15,9 +15,11 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::font::{ensure_font, font, text_size};
 use super::key::Key;
-use super::paint::{Fonts, color, darker, draw_legend_sample, draw_line_px, draw_markers_px};
+use super::paint::{
+    Fonts, Stroke, color, darker, draw_legend_sample, draw_line_px, draw_markers_px,
+};
 use super::scale::{self, Extent, Span, Ticks, internal_ranges, y_axis_value};
-use super::{Chart, HistogramChart, MIN_SIZE_PX, PlotError, Rgb, SeriesStyle};
+use super::{Chart, HistogramChart, MIN_SIZE_PX, PlotError, RefLine, Rgb, SeriesStyle};
 
 /// A point in axis space.
 type Pt = (f64, f64);
@@ -303,8 +305,6 @@ fn max_label_w(t: &Ticks, size: f64) -> u32 {
         .unwrap_or(0)
 }
 
-/// Layout and axes for given range functions; iterates because the y tick label width changes
-/// the plot width which (with an aspect constraint) changes the ranges.
 /// The texts around a plot, which take space in the layout.
 struct Texts<'a> {
     title: &'a str,
@@ -312,6 +312,9 @@ struct Texts<'a> {
     y_label: &'a str,
 }
 
+/// An empty figure with the texts, laid out with axes for given range functions; iterates
+/// because the y tick label width changes the plot width which (with an aspect constraint)
+/// changes the ranges.
 fn layout_axes<F>(
     w: u32,
     h: u32,
@@ -320,7 +323,7 @@ fn layout_axes<F>(
     y_min_step: f64,
     key_w: u32,
     mut ranges: F,
-) -> Result<(Fonts, Layout, Axis, Axis), PlotError>
+) -> Result<Figure, PlotError>
 where
     F: FnMut(u32, u32) -> Result<(Span, Span), PlotError>,
 {
@@ -362,7 +365,24 @@ where
         y_tick_w = need;
     }
     let (layout, x, y) = result.ok_or_else(|| PlotError::Font("layout failed".into()))?;
-    Ok((fonts, layout, x, y))
+    Ok(Figure {
+        title: texts.title.to_string(),
+        x_label: texts.x_label.to_string(),
+        y_label: texts.y_label.to_string(),
+        fonts,
+        layout,
+        x,
+        y,
+        cells: Vec::new(),
+        bands: Vec::new(),
+        bars: Vec::new(),
+        bar_color: Rgb::BLACK,
+        series: Vec::new(),
+        ref_lines: Vec::new(),
+        labels: Vec::new(),
+        legend: None,
+        key: None,
+    })
 }
 
 /// Size of the plotting area (inside the axes) that [`render`](super::render) uses for `chart`;
@@ -650,7 +670,7 @@ pub(crate) fn prepare_chart_with_key(chart: &Chart, key_w: u32) -> Result<Figure
     ensure_font()?;
     check_size(chart.width_px, chart.height_px)?;
     let log = chart.log_y;
-    let (fonts, layout, x, y) = layout_axes(
+    let mut fig = layout_axes(
         chart.width_px,
         chart.height_px,
         Texts {
@@ -663,26 +683,8 @@ pub(crate) fn prepare_chart_with_key(chart: &Chart, key_w: u32) -> Result<Figure
         key_w,
         |w, h| internal_ranges(chart, w, h),
     )?;
-    let xr = (x.lo, x.hi);
-    let yr = (y.lo, y.hi);
-    let mut fig = Figure {
-        title: chart.title.clone(),
-        x_label: chart.x_label.clone(),
-        y_label: chart.y_label.clone(),
-        fonts,
-        layout,
-        x,
-        y,
-        cells: Vec::new(),
-        bands: Vec::new(),
-        bars: Vec::new(),
-        bar_color: Rgb::BLACK,
-        series: Vec::new(),
-        ref_lines: Vec::new(),
-        labels: Vec::new(),
-        legend: None,
-        key: None,
-    };
+    let xr = (fig.x.lo, fig.x.hi);
+    let yr = (fig.y.lo, fig.y.hi);
 
     let mut band_labels = Vec::new();
     for b in &chart.bands {
@@ -720,17 +722,12 @@ pub(crate) fn prepare_chart_with_key(chart: &Chart, key_w: u32) -> Result<Figure
                 _ => None,
             })
             .collect();
-        let (want_lines, want_markers) = match s.style {
-            SeriesStyle::Line { .. } => (true, false),
-            SeriesStyle::Markers { .. } => (false, true),
-            SeriesStyle::LineMarkers { .. } => (true, true),
-        };
-        let lines = if want_lines {
+        let lines = if s.style.stroke().is_some() {
             clip_polyline(&pts, xr, yr)
         } else {
             Vec::new()
         };
-        let markers = if want_markers {
+        let markers = if s.style.marks().is_some() {
             pts.iter()
                 .flatten()
                 .copied()
@@ -749,10 +746,23 @@ pub(crate) fn prepare_chart_with_key(chart: &Chart, key_w: u32) -> Result<Figure
         });
     }
 
-    let mut ref_labels = Vec::new();
-    for r in &chart.ref_lines {
+    let ref_labels = add_ref_lines(&mut fig, &chart.ref_lines, log);
+    place_annotations(&mut fig, entries, ref_labels, band_labels);
+    Ok(fig)
+}
+
+/// Adds the reference lines that fall inside the axis ranges of `fig` (on a log y axis for
+/// `log_y`); returns the labels to place: value on its axis, horizontal, text, colour.
+fn add_ref_lines(
+    fig: &mut Figure,
+    lines: &[RefLine],
+    log_y: bool,
+) -> Vec<(f64, bool, String, Rgb)> {
+    let (xr, yr) = ((fig.x.lo, fig.x.hi), (fig.y.lo, fig.y.hi));
+    let mut labels = Vec::new();
+    for r in lines {
         let v = if r.horizontal {
-            y_axis_value(r.value, log)
+            y_axis_value(r.value, log_y)
         } else {
             r.value.is_finite().then_some(r.value)
         };
@@ -768,11 +778,10 @@ pub(crate) fn prepare_chart_with_key(chart: &Chart, key_w: u32) -> Result<Figure
         };
         fig.ref_lines.push((a, b, r.color));
         if !r.label.is_empty() {
-            ref_labels.push((v, r.horizontal, r.label.clone(), r.color));
+            labels.push((v, r.horizontal, r.label.clone(), r.color));
         }
     }
-    place_annotations(&mut fig, entries, ref_labels, band_labels);
-    Ok(fig)
+    labels
 }
 
 /// Prepares a histogram.
@@ -831,66 +840,30 @@ pub(crate) fn prepare_histogram(hc: &HistogramChart) -> Result<Figure, PlotError
     let xr = xe.padded(false).unwrap_or((lo, hi));
     // Head-room for labels above the tallest bar.
     let yr = (0.0, y_top * 1.12);
-    let y_label = "trials".to_string();
-    let (fonts, layout, x, y) = layout_axes(
+    let mut fig = layout_axes(
         hc.width_px,
         hc.height_px,
         Texts {
             title: &hc.title,
             x_label: &hc.x_label,
-            y_label: &y_label,
+            y_label: "trials",
         },
         false,
         1.0,
         0,
         |_, _| Ok((xr, yr)),
     )?;
-    let mut fig = Figure {
-        title: hc.title.clone(),
-        x_label: hc.x_label.clone(),
-        y_label,
-        fonts,
-        layout,
-        x,
-        y,
-        cells: Vec::new(),
-        bands: Vec::new(),
-        bars: counts
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| **c > 0)
-            .map(|(i, &c)| {
-                let x0 = lo + bw * i as f64;
-                (x0, x0 + bw, c as f64)
-            })
-            .collect(),
-        bar_color: hc.color,
-        series: Vec::new(),
-        ref_lines: Vec::new(),
-        labels: Vec::new(),
-        legend: None,
-        key: None,
-    };
-    let mut ref_labels = Vec::new();
-    for r in &hc.ref_lines {
-        if !r.value.is_finite() {
-            continue;
-        }
-        let (a, b) = if r.horizontal {
-            ((xr.0, r.value), (xr.1, r.value))
-        } else {
-            ((r.value, yr.0), (r.value, yr.1))
-        };
-        if (r.horizontal && (r.value < yr.0 || r.value > yr.1))
-            || (!r.horizontal && (r.value < xr.0 || r.value > xr.1))
-        {
-            continue;
-        }
-        fig.ref_lines.push((a, b, r.color));
-        if !r.label.is_empty() {
-            ref_labels.push((r.value, r.horizontal, r.label.clone(), r.color));
-        }
-    }
+    fig.bars = counts
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| **c > 0)
+        .map(|(i, &c)| {
+            let x0 = lo + bw * i as f64;
+            (x0, x0 + bw, c as f64)
+        })
+        .collect();
+    fig.bar_color = hc.color;
+    let ref_labels = add_ref_lines(&mut fig, &hc.ref_lines, false);
     // Keep labels of vertical lines clear of the bars: they go at the top, in the head-room.
     place_annotations(&mut fig, Vec::new(), ref_labels, Vec::new());
     Ok(fig)
@@ -994,51 +967,26 @@ fn draw_inner<DB: DrawingBackend>(
     let dash = (9.0 * s).round() as i32;
 
     for item in &fig.series {
-        match item.style {
-            SeriesStyle::Line {
-                color: c,
-                width,
-                dashed,
-            } => {
-                for line in &item.lines {
-                    let px = line.iter().map(|&p| to_local(map(p))).collect();
-                    draw_line_px(&area, px, c, width, dashed, dash)?;
-                }
+        if let Some(stroke) = item.style.stroke() {
+            for line in &item.lines {
+                let px = line.iter().map(|&p| to_local(map(p))).collect();
+                draw_line_px(&area, px, stroke, dash)?;
             }
-            SeriesStyle::Markers {
-                color: c,
-                size,
-                marker,
-                filled,
-            } => {
-                let px: Vec<_> = item.markers.iter().map(|&p| to_local(map(p))).collect();
-                draw_markers_px(&area, &px, c, size, marker, filled)?;
-            }
-            SeriesStyle::LineMarkers {
-                color: c,
-                width,
-                size,
-                marker,
-            } => {
-                for line in &item.lines {
-                    let px = line.iter().map(|&p| to_local(map(p))).collect();
-                    draw_line_px(&area, px, c, width, false, dash)?;
-                }
-                let px: Vec<_> = item.markers.iter().map(|&p| to_local(map(p))).collect();
-                draw_markers_px(&area, &px, c, size, marker, true)?;
-            }
+        }
+        if let Some(marks) = item.style.marks() {
+            let px: Vec<_> = item.markers.iter().map(|&p| to_local(map(p))).collect();
+            draw_markers_px(&area, &px, marks)?;
         }
     }
 
     for &(a, b, c) in &fig.ref_lines {
-        draw_line_px(
-            &area,
-            vec![to_local(map(a)), to_local(map(b))],
-            c,
-            ((1.5 * s).round() as u32).max(1),
-            true,
-            dash,
-        )?;
+        let stroke = Stroke {
+            color: c,
+            width: ((1.5 * s).round() as u32).max(1),
+            dashed: true,
+        };
+        let px = vec![to_local(map(a)), to_local(map(b))];
+        draw_line_px(&area, px, stroke, dash)?;
     }
 
     // Frame around the plotting area (the axes draw the left and bottom edges).

@@ -468,6 +468,7 @@ fn place_contour_labels(fig: &mut Figure, lines: &[LabelledLine], obstacles: &[(
 mod tests {
     use super::*;
     use crate::plot::fixtures::cone;
+    use crate::plot::tests::assert_svg_mentions;
     use crate::plot::{PALETTE, VIRIDIS};
 
     #[test]
@@ -476,17 +477,18 @@ mod tests {
         let files = render_grid(&cone(), dir.path(), "cone").unwrap();
         assert_eq!(files.len(), 2);
         let svg = std::fs::read_to_string(&files[0]).unwrap();
-        for text in [
-            "Cone",
-            "x [km]",
-            "r [km]",
-            "no value",
-            "r every 3 km",
-            "6 km",
-            "centre",
-        ] {
-            assert!(svg.contains(text), "SVG lacks {text:?}");
-        }
+        assert_svg_mentions(
+            &svg,
+            &[
+                "Cone",
+                "x [km]",
+                "r [km]",
+                "no value",
+                "r every 3 km",
+                "6 km",
+                "centre",
+            ],
+        );
         let png = std::fs::read(&files[1]).unwrap();
         assert!(png.starts_with(b"\x89PNG"));
         let fig = prepare_grid(&cone()).unwrap();

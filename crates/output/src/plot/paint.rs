@@ -63,16 +63,85 @@ fn star(r: f64) -> Vec<(i32, i32)> {
 
 pub(crate) type DrawResult<E> = Result<(), DrawingAreaErrorKind<E>>;
 
+/// How a polyline is stroked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Stroke {
+    pub color: Rgb,
+    /// Width in pixels.
+    pub width: u32,
+    pub dashed: bool,
+}
+
+/// How points are marked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Marks {
+    pub color: Rgb,
+    /// Size (≈ radius) in pixels.
+    pub size: u32,
+    pub marker: Marker,
+    pub filled: bool,
+}
+
+impl SeriesStyle {
+    /// The line the style draws through the points, if any.
+    pub(crate) fn stroke(&self) -> Option<Stroke> {
+        match *self {
+            SeriesStyle::Line {
+                color,
+                width,
+                dashed,
+            } => Some(Stroke {
+                color,
+                width,
+                dashed,
+            }),
+            SeriesStyle::Markers { .. } => None,
+            SeriesStyle::LineMarkers { color, width, .. } => Some(Stroke {
+                color,
+                width,
+                dashed: false,
+            }),
+        }
+    }
+
+    /// The markers the style puts at the points, if any (over a line they are filled).
+    pub(crate) fn marks(&self) -> Option<Marks> {
+        match *self {
+            SeriesStyle::Line { .. } => None,
+            SeriesStyle::Markers {
+                color,
+                size,
+                marker,
+                filled,
+            } => Some(Marks {
+                color,
+                size,
+                marker,
+                filled,
+            }),
+            SeriesStyle::LineMarkers {
+                color,
+                size,
+                marker,
+                ..
+            } => Some(Marks {
+                color,
+                size,
+                marker,
+                filled: true,
+            }),
+        }
+    }
+}
+
 /// Draws markers at pixel positions on a pixel-coordinate area.
 pub(crate) fn draw_markers_px<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pts: &[(i32, i32)],
-    c: Rgb,
-    size: u32,
-    marker: Marker,
-    filled: bool,
+    marks: Marks,
 ) -> DrawResult<DB::ErrorType> {
-    let size = size.max(1);
+    let (c, filled) = (marks.color, marks.filled);
+    let size = marks.size.max(1);
     let s = size as i32;
     let stroke = if size >= 4 { 2 } else { 1 };
     let style = if filled {
@@ -81,7 +150,7 @@ pub(crate) fn draw_markers_px<DB: DrawingBackend>(
         color(c).stroke_width(stroke)
     };
     let line_style = color(c).stroke_width(stroke);
-    match marker {
+    match marks.marker {
         Marker::Circle => {
             for &p in pts {
                 area.draw(&Circle::new(p, size, style))?;
@@ -166,19 +235,17 @@ pub(crate) fn split_sharp_turns(mut pts: Vec<(i32, i32)>) -> Vec<Vec<(i32, i32)>
 pub(crate) fn draw_line_px<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     pts: Vec<(i32, i32)>,
-    c: Rgb,
-    width: u32,
-    dashed: bool,
+    stroke: Stroke,
     dash: i32,
 ) -> DrawResult<DB::ErrorType> {
-    let style = color(c).stroke_width(width.max(1));
-    let pieces = if width > 1 {
+    let style = color(stroke.color).stroke_width(stroke.width.max(1));
+    let pieces = if stroke.width > 1 {
         split_sharp_turns(pts)
     } else {
         vec![pts]
     };
     for piece in pieces {
-        if dashed {
+        if stroke.dashed {
             area.draw(&DashedPathElement::new(piece, dash, dash * 2 / 3, style))?;
         } else {
             area.draw(&PathElement::new(piece, style))?;
@@ -188,7 +255,7 @@ pub(crate) fn draw_line_px<DB: DrawingBackend>(
 }
 
 /// Draws the legend sample of a series style between `x0` and `x1` at height `cy` (pixels of
-/// `area`).
+/// `area`): its line across, its marker in the middle.
 pub(crate) fn draw_legend_sample<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     style: &SeriesStyle,
@@ -197,48 +264,15 @@ pub(crate) fn draw_legend_sample<DB: DrawingBackend>(
     f: &Fonts,
     dash: i32,
 ) -> DrawResult<DB::ErrorType> {
-    let xm = (x0 + x1) / 2;
-    match *style {
-        SeriesStyle::Line {
-            color: c,
-            width,
-            dashed,
-        } => draw_line_px(
-            area,
-            vec![(x0, cy), (x1, cy)],
-            c,
-            width,
-            dashed,
-            dash / 2 + 2,
-        ),
-        SeriesStyle::Markers {
-            color: c,
-            size,
-            marker,
-            filled,
-        } => draw_markers_px(
-            area,
-            &[(xm, cy)],
-            c,
-            size.clamp(3, (f.legend * 0.4) as u32),
-            marker,
-            filled,
-        ),
-        SeriesStyle::LineMarkers {
-            color: c,
-            width,
-            size,
-            marker,
-        } => {
-            draw_line_px(area, vec![(x0, cy), (x1, cy)], c, width, false, dash)?;
-            draw_markers_px(
-                area,
-                &[(xm, cy)],
-                c,
-                size.clamp(2, (f.legend * 0.4) as u32),
-                marker,
-                true,
-            )
-        }
+    let stroke = style.stroke();
+    if let Some(line) = stroke {
+        draw_line_px(area, vec![(x0, cy), (x1, cy)], line, dash / 2 + 2)?;
     }
+    if let Some(marks) = style.marks() {
+        // A marker on a line may be smaller than a lone one and still be seen.
+        let min = if stroke.is_some() { 2 } else { 3 };
+        let size = marks.size.clamp(min, (f.legend * 0.4) as u32);
+        draw_markers_px(area, &[((x0 + x1) / 2, cy)], Marks { size, ..marks })?;
+    }
+    Ok(())
 }

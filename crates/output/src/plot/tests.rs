@@ -26,21 +26,29 @@ fn check_outputs(files: &[std::path::PathBuf], title: &str) {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
 }
 
+/// Asserts that `svg` contains each of `texts`.
+pub(super) fn assert_svg_mentions(svg: &str, texts: &[&str]) {
+    for text in texts {
+        assert!(svg.contains(text), "SVG lacks {text:?}");
+    }
+}
+
 #[test]
 fn line_chart_with_ref_line_and_band() {
     let dir = tempfile::tempdir().unwrap();
     let files = render(&line_chart(), dir.path(), "speeds").unwrap();
     check_outputs(&files, "Probe speeds");
     let svg = std::fs::read_to_string(&files[0]).unwrap();
-    for text in [
-        "probe A",
-        "probe B",
-        "common speed 0.1 m/s",
-        "entry",
-        "time [s]",
-    ] {
-        assert!(svg.contains(text), "SVG lacks {text:?}");
-    }
+    assert_svg_mentions(
+        &svg,
+        &[
+            "probe A",
+            "probe B",
+            "common speed 0.1 m/s",
+            "entry",
+            "time [s]",
+        ],
+    );
     let fig = prepare_chart(&line_chart()).unwrap();
     assert!(fig.legend.is_some());
     assert_eq!(fig.labels.len(), 2);

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 
 use marsnet_dynamics::sphere::LatLon;
+use marsnet_output::csv::number_cell;
 use serde::{Deserialize, Serialize};
 
 use crate::mc::draws::{AtmosphereDraw, Draws};
@@ -97,14 +98,6 @@ impl TrialRecord {
     }
 }
 
-fn num(v: f64) -> String {
-    if v.is_nan() {
-        String::new()
-    } else {
-        format!("{v}")
-    }
-}
-
 /// The CSV header for `probes`.
 pub fn csv_header(probes: &[String]) -> String {
     let mut h = String::from(
@@ -132,17 +125,17 @@ pub fn to_csv(probes: &[String], records: &[TrialRecord]) -> String {
         let mut cells = vec![
             r.trial.to_string(),
             r.status.as_str().to_string(),
-            num(r.center_error_km),
-            num(r.shape_error_km),
-            num(r.min_separation_km),
-            num(r.max_separation_km),
-            num(r.avg_separation_km),
+            number_cell(r.center_error_km),
+            number_cell(r.shape_error_km),
+            number_cell(r.min_separation_km),
+            number_cell(r.max_separation_km),
+            number_cell(r.avg_separation_km),
         ];
         for k in 0..probes.len() {
             match r.sites_deg.get(k) {
                 Some(site) => {
-                    cells.push(num(site[0]));
-                    cells.push(num(site[1]));
+                    cells.push(number_cell(site[0]));
+                    cells.push(number_cell(site[1]));
                 }
                 None => {
                     cells.push(String::new());
@@ -151,10 +144,10 @@ pub fn to_csv(probes: &[String], records: &[TrialRecord]) -> String {
             }
         }
         cells.push(r.atm_profile.to_string());
-        cells.push(num(r.dfpa_deg));
-        cells.push(num(r.dspeed_m_s));
-        cells.extend(r.beta_factor.iter().map(|v| num(*v)));
-        cells.extend(r.vj_factor.iter().map(|v| num(*v)));
+        cells.push(number_cell(r.dfpa_deg));
+        cells.push(number_cell(r.dspeed_m_s));
+        cells.extend(r.beta_factor.iter().map(|v| number_cell(*v)));
+        cells.extend(r.vj_factor.iter().map(|v| number_cell(*v)));
         cells.push(format!("\"{}\"", r.message.replace('"', "'")));
         s.push_str(&cells.join(","));
         s.push('\n');

@@ -1,7 +1,6 @@
 //! `target design` (Section V, Table 2, Figs. 3, 4, 6) as a [`Study`] without trials.
 
-use marsnet_engine::{Context, Outputs, Plan, Study, StudyError, StudyInfo};
-use marsnet_stats::Shard;
+use marsnet_engine::{Context, Done, Outputs, Run, Study, StudyError, StudyInfo};
 
 use crate::delivery::Delivery;
 use crate::design_report::{DesignReport, DesignSummary, report};
@@ -27,29 +26,21 @@ impl Study for Design {
     type Record = ();
     type Results = DesignSummary;
 
-    fn info(&self) -> StudyInfo {
-        StudyInfo {
-            command: "target",
-            subcommand: "design",
-            trials: None,
-        }
-    }
+    const INFO: StudyInfo = StudyInfo::design("target", "design");
 
-    fn plan(&self, _: &TargetScenario) -> Option<Plan> {
-        None
-    }
-
-    fn announce(&self, sc: &TargetScenario, scenario_name: &str, _: Shard) -> String {
-        let cfg = &sc.design;
+    fn announce(&self, ctx: &Context<'_, TargetScenario>) -> String {
+        let cfg = &ctx.scenario.design;
         format!(
-            "target design: scenario {scenario_name}, {} pairs, {} jettison times per curve, V_j = {} m/s",
+            "target design: scenario {}, {} pairs, {} jettison times per curve, V_j = {} m/s",
+            ctx.scenario_name,
             cfg.pairs.len(),
             cfg.curve_points,
             cfg.jettison_speed_m_s
         )
     }
 
-    fn design(&self, sc: &TargetScenario, _: &Context) -> Result<DesignRun, StudyError> {
+    fn design(&self, ctx: &Context<'_, TargetScenario>) -> Result<DesignRun, StudyError> {
+        let sc = ctx.scenario;
         let models = sc
             .models()
             .map_err(|e| StudyError::input("building the models", e))?;
@@ -58,31 +49,16 @@ impl Study for Design {
         Ok(DesignRun { models, report })
     }
 
-    fn trial(&self, _: &TargetScenario, _: &DesignRun, _: u64, _: u64) -> Result<(), StudyError> {
-        Ok(())
-    }
-
-    fn results(
-        &self,
-        _: &TargetScenario,
-        design: &DesignRun,
-        _: &[()],
-    ) -> Result<DesignSummary, StudyError> {
-        Ok(DesignSummary::of(&design.report))
+    fn results(&self, run: Run<'_, Self>, _: &[()]) -> Result<DesignSummary, StudyError> {
+        Ok(DesignSummary::of(&run.design.report))
     }
 
     fn report(&self, _: &TargetScenario, results: &DesignSummary) -> String {
         tables::design::text(results)
     }
 
-    fn write(
-        &self,
-        sc: &TargetScenario,
-        design: &DesignRun,
-        results: &DesignSummary,
-        _: &[()],
-        out: &mut Outputs<'_>,
-    ) -> Result<(), StudyError> {
+    fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {
+        let (sc, design, results) = (done.scenario, done.design, done.results);
         let r = &design.report;
         out.csv("table2.csv", &tables::design::table2_csv(r))?;
         out.csv("fig3_demo.csv", &tables::design::demo_csv(r))?;

@@ -6,8 +6,7 @@
 //! [`trial_record`]; the results are the statistics, the network and the decomposition.
 
 use marsnet_dynamics::sphere::LatLon;
-use marsnet_engine::{Context, Outputs, Plan, Study, StudyError, StudyInfo, TrialKeys};
-use marsnet_stats::Shard;
+use marsnet_engine::{Context, Done, Outputs, Run, Study, StudyError, StudyInfo};
 
 use crate::delivery::Delivery;
 use crate::design::{self, DesignResult};
@@ -101,37 +100,23 @@ impl Study for Mc {
     type Record = TrialRecord;
     type Results = TargetMcResults;
 
-    fn info(&self) -> StudyInfo {
-        StudyInfo {
-            command: "target",
-            subcommand: "mc",
-            trials: Some(TrialKeys {
-                label: "trials",
-                count_key: "mc.trials",
-                seed_key: "mc.seed",
-            }),
-        }
-    }
+    const INFO: StudyInfo = StudyInfo::monte_carlo("target", "mc", "mc.trials", "mc.seed");
 
-    fn plan(&self, sc: &TargetScenario) -> Option<Plan> {
-        Some(Plan {
-            trials: sc.mc.trials as u64,
-            seed: sc.mc.seed,
-        })
-    }
-
-    fn announce(&self, sc: &TargetScenario, scenario_name: &str, shard: Shard) -> String {
+    fn announce(&self, ctx: &Context<'_, TargetScenario>) -> String {
+        let sc = ctx.scenario;
         format!(
-            "target mc: scenario {scenario_name}, {} trials{} x {} probes, seed {}, atmosphere dispersion {}",
+            "target mc: scenario {}, {} trials{} x {} probes, seed {}, atmosphere dispersion {}",
+            ctx.scenario_name,
             sc.mc.trials,
-            marsnet_engine::shard_suffix(shard),
+            ctx.shard_suffix(),
             2 * sc.design.pairs.len(),
             sc.mc.seed,
             format!("{:?}", sc.mc.atmosphere).to_lowercase()
         )
     }
 
-    fn design(&self, sc: &TargetScenario, ctx: &Context) -> Result<McDesign, StudyError> {
+    fn design(&self, ctx: &Context<'_, TargetScenario>) -> Result<McDesign, StudyError> {
+        let sc = ctx.scenario;
         let n = sc.mc.decompose_trials;
         if n > 0 && ctx.is_sharded() {
             return Err(StudyError::input(
@@ -154,13 +139,8 @@ impl Study for Mc {
         Ok(d)
     }
 
-    fn trial(
-        &self,
-        _: &TargetScenario,
-        d: &McDesign,
-        seed: u64,
-        index: u64,
-    ) -> Result<TrialRecord, StudyError> {
+    fn trial(&self, run: Run<'_, Self>, seed: u64, index: u64) -> Result<TrialRecord, StudyError> {
+        let d = run.design;
         Ok(trial_record(
             &d.setup,
             &d.nominal_sites,
@@ -171,10 +151,10 @@ impl Study for Mc {
 
     fn results(
         &self,
-        _: &TargetScenario,
-        d: &McDesign,
+        run: Run<'_, Self>,
         records: &[TrialRecord],
     ) -> Result<TargetMcResults, StudyError> {
+        let d = run.design;
         Ok(TargetMcResults {
             stats: results(&d.nominal, records),
             network: d.network.clone(),
@@ -186,14 +166,8 @@ impl Study for Mc {
         tables::mc::text(results, sc.mc.seed)
     }
 
-    fn write(
-        &self,
-        sc: &TargetScenario,
-        d: &McDesign,
-        results: &TargetMcResults,
-        records: &[TrialRecord],
-        out: &mut Outputs<'_>,
-    ) -> Result<(), StudyError> {
+    fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {
+        let (sc, d, results, records) = (done.scenario, done.design, done.results, done.records);
         out.bytes(
             "trials.csv",
             tables::mc::trials_csv(&d.probes, records).as_bytes(),

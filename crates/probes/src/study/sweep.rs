@@ -1,7 +1,6 @@
 //! `target sweep` (Table 1, Figs. 1–2) as a [`Study`] without trials.
 
-use marsnet_engine::{Context, Outputs, Plan, Study, StudyError, StudyInfo};
-use marsnet_stats::Shard;
+use marsnet_engine::{Context, Done, Outputs, Run, Study, StudyError, StudyInfo};
 
 use crate::scenario::{Models, TargetScenario};
 use crate::sweep::{SweepResult, SweepSummary, cases, run};
@@ -26,26 +25,18 @@ impl Study for Sweep {
     type Record = ();
     type Results = SweepSummary;
 
-    fn info(&self) -> StudyInfo {
-        StudyInfo {
-            command: "target",
-            subcommand: "sweep",
-            trials: None,
-        }
-    }
+    const INFO: StudyInfo = StudyInfo::design("target", "sweep");
 
-    fn plan(&self, _: &TargetScenario) -> Option<Plan> {
-        None
-    }
-
-    fn announce(&self, sc: &TargetScenario, scenario_name: &str, _: Shard) -> String {
+    fn announce(&self, ctx: &Context<'_, TargetScenario>) -> String {
         format!(
-            "target sweep: scenario {scenario_name}, {} cases x 4 probes",
-            cases(&sc.sweep).len()
+            "target sweep: scenario {}, {} cases x 4 probes",
+            ctx.scenario_name,
+            cases(&ctx.scenario.sweep).len()
         )
     }
 
-    fn design(&self, sc: &TargetScenario, _: &Context) -> Result<SweepRun, StudyError> {
+    fn design(&self, ctx: &Context<'_, TargetScenario>) -> Result<SweepRun, StudyError> {
+        let sc = ctx.scenario;
         let models = sc
             .models()
             .map_err(|e| StudyError::input("building the models", e))?;
@@ -54,31 +45,16 @@ impl Study for Sweep {
         Ok(SweepRun { models, result })
     }
 
-    fn trial(&self, _: &TargetScenario, _: &SweepRun, _: u64, _: u64) -> Result<(), StudyError> {
-        Ok(())
-    }
-
-    fn results(
-        &self,
-        _: &TargetScenario,
-        design: &SweepRun,
-        _: &[()],
-    ) -> Result<SweepSummary, StudyError> {
-        Ok(SweepSummary::of(&design.result))
+    fn results(&self, run: Run<'_, Self>, _: &[()]) -> Result<SweepSummary, StudyError> {
+        Ok(SweepSummary::of(&run.design.result))
     }
 
     fn report(&self, _: &TargetScenario, results: &SweepSummary) -> String {
         tables::sweep::text(results)
     }
 
-    fn write(
-        &self,
-        sc: &TargetScenario,
-        design: &SweepRun,
-        _: &SweepSummary,
-        _: &[()],
-        out: &mut Outputs<'_>,
-    ) -> Result<(), StudyError> {
+    fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {
+        let (sc, design) = (done.scenario, done.design);
         let r = &design.result;
         out.csv("table1.csv", &tables::sweep::table1_csv(r))?;
         out.csv("landing_sites.csv", &tables::sweep::sites_csv(r))?;

@@ -76,19 +76,36 @@ fn decomposition_text(d: &Decomposition) -> String {
         ],
     );
     for s in &d.sources {
-        t.push([
-            s.name.to_string(),
-            format!("{:.3}", s.oat_center_sigma_km),
-            format!("{:.2}", s.oat_center_share),
-            format!("{:.2}", s.sobol_center_s1),
-            format!("{:.2}", s.sobol_center_st),
-            format!("{:.3}", s.oat_shape_sigma_km),
-            format!("{:.2}", s.oat_shape_share),
-            format!("{:.2}", s.sobol_shape_s1),
-            format!("{:.2}", s.sobol_shape_st),
-        ]);
+        let center = share_cells(
+            s.oat_center_sigma_km,
+            s.oat_center_share,
+            s.sobol_center_s1,
+            s.sobol_center_st,
+        );
+        let shape = share_cells(
+            s.oat_shape_sigma_km,
+            s.oat_shape_share,
+            s.sobol_shape_s1,
+            s.sobol_shape_st,
+        );
+        t.push(
+            std::iter::once(s.name.to_string())
+                .chain(center)
+                .chain(shape),
+        );
     }
     t.to_string()
+}
+
+/// One error's columns of the decomposition table: σ with the source alone (km, 3 decimals),
+/// its share and the Sobol indices S1 and ST (2 decimals).
+fn share_cells(sigma_alone_km: f64, share: f64, s1: f64, st: f64) -> [String; 4] {
+    [
+        format!("{sigma_alone_km:.3}"),
+        format!("{share:.2}"),
+        format!("{s1:.2}"),
+        format!("{st:.2}"),
+    ]
 }
 
 /// `trials.csv`: one row per trial, probes in network order.

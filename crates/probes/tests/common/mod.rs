@@ -1,12 +1,12 @@
 //! Shared set-up for the `marsnet-probes` validation tests.
 #![allow(dead_code)]
 
-use marsnet_engine::{Context, Study};
+use marsnet_engine::{Context, compute};
 use marsnet_probes::TargetScenario;
 use marsnet_probes::mc::TrialRecord;
 use marsnet_probes::study::{Mc, McDesign};
 use marsnet_scenario::{Source, load};
-use marsnet_stats::{ProgressOptions, Shard, run_trials};
+use marsnet_stats::Shard;
 
 /// The embedded default `target` scenario, loaded as the CLI loads it.
 pub fn cerberus() -> TargetScenario {
@@ -24,13 +24,8 @@ pub fn rel(got: f64, expected: f64) -> f64 {
 pub fn run_mc(sc: &TargetScenario, shard: Shard) -> (McDesign, Vec<TrialRecord>) {
     let ctx = Context {
         shard,
-        progress: false,
+        ..Context::quiet(sc)
     };
-    let design = Mc.design(sc, &ctx).expect("mc design");
-    let trials = shard.trials(sc.mc.trials as u64);
-    let records = run_trials(&trials, &ProgressOptions::default(), |i| {
-        Mc.trial(sc, &design, sc.mc.seed, i)
-    })
-    .expect("mc trials");
-    (design, records)
+    let c = compute(&Mc, &ctx).expect("target mc");
+    (c.design, c.records)
 }

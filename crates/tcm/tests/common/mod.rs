@@ -1,5 +1,5 @@
-//! What the tcm integration tests share: the embedded scenarios, quiet progress, and the
-//! Monte Carlo scope design of a scenario.
+//! What the tcm integration tests share: the embedded scenarios, quiet progress, the Monte
+//! Carlo scope design of a scenario, and a rayon pool of a given size.
 #![allow(dead_code)]
 
 use marsnet_scenario::{Source, load};
@@ -36,4 +36,11 @@ pub fn linear_open() -> TcmScenario {
     sc.mc.joint_tcm12 = false;
     sc.mc.min_burn_m_s = 0.0;
     sc
+}
+
+/// `f` run on a rayon pool of `threads` worker threads.
+pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    marsnet_stats::thread_pool(threads)
+        .expect("pool")
+        .install(f)
 }

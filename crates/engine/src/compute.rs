@@ -1,0 +1,82 @@
+//! A study computed in memory: design, the trials of a shard and the results, without any
+//! file. The driver ([`crate::run`], [`crate::merge`]) writes what this computes; benchmarks,
+//! tests and trade studies call it directly.
+
+use marsnet_scenario::unsigned_at;
+use marsnet_stats::run_trials;
+
+use crate::error::StudyError;
+use crate::study::{Context, Plan, Run, Study, StudyInfo};
+
+/// What [`compute`] returns.
+pub struct Computed<S: Study> {
+    /// The plan read from the scenario (`None` for a study without trials).
+    pub plan: Option<Plan>,
+    /// The trial indices of the shard, ascending (empty without trials).
+    pub indices: Vec<u64>,
+    /// The design.
+    pub design: S::Design,
+    /// The records of `indices`, in that order.
+    pub records: Vec<S::Record>,
+    /// The results of `records`.
+    pub results: S::Results,
+}
+
+/// The trial count and seed of `scenario`, read at the keys [`StudyInfo::trials`] names.
+///
+/// # Errors
+/// [`StudyError::Analysis`] when a key is missing or not a non-negative integer: the study's
+/// [`StudyInfo`] does not match its scenario type.
+pub fn plan<S: Study>(scenario: &S::Scenario) -> Result<Option<Plan>, StudyError> {
+    let info: StudyInfo = S::INFO;
+    let Some(keys) = info.trials else {
+        return Ok(None);
+    };
+    let read = |key: &str| {
+        unsigned_at(scenario, key).ok_or_else(|| {
+            StudyError::analysis(
+                "reading the trial plan",
+                format!("scenario key `{key}` is not a non-negative integer"),
+            )
+        })
+    };
+    Ok(Some(Plan {
+        trials: read(keys.count_key)?,
+        seed: read(keys.seed_key)?,
+    }))
+}
+
+/// Design, run the trials of `ctx.shard` on the current rayon pool (each from its own stream
+/// `(seed, index)`), and form the results.
+///
+/// # Errors
+/// The study's error from its design, the failing trial with the lowest index, or its
+/// results.
+pub fn compute<S: Study>(
+    study: &S,
+    ctx: &Context<'_, S::Scenario>,
+) -> Result<Computed<S>, StudyError> {
+    let plan = plan::<S>(ctx.scenario)?;
+    let design = study.design(ctx)?;
+    let run = Run::<S> {
+        scenario: ctx.scenario,
+        design: &design,
+    };
+    let (indices, records) = match plan {
+        Some(p) => {
+            let indices = ctx.shard.trials(p.trials);
+            let progress = ctx.progress(S::INFO.label());
+            let records = run_trials(&indices, &progress, |i| study.trial(run, p.seed, i))?;
+            (indices, records)
+        }
+        None => (Vec::new(), Vec::new()),
+    };
+    let results = study.results(run, &records)?;
+    Ok(Computed {
+        plan,
+        indices,
+        design,
+        records,
+        results,
+    })
+}
