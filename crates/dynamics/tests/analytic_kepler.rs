@@ -4,6 +4,7 @@ use marsnet_atmosphere::Vacuum;
 use marsnet_dynamics::conics::{Elements, propagate_kepler, state_from_elements};
 use marsnet_dynamics::integrator::{Direction, Event, Options, integrate};
 use marsnet_dynamics::{Body, CartesianEom, Vehicle};
+use marsnet_validation::{Check, Tolerance, verify};
 use nalgebra::{Vector3, Vector6};
 
 fn eom(body: Body) -> CartesianEom<'static> {
@@ -48,10 +49,16 @@ fn analytic_kepler_ellipse_10_revolutions_within_1_m() {
         "analytic Kepler, 10 revolutions: position error {err:.4} m (tolerance 1 m), {} steps",
         sol.steps_accepted
     );
-    assert!(
-        err <= 1.0,
-        "expected position within 1 m of Kepler, got {err} m"
-    );
+    verify(&[Check {
+        test: "analytic_kepler_ellipse_10_revolutions_within_1_m",
+        case: "ellipse e = 0.3, 10 revolutions + 1234 s: position error".into(),
+        truth: "Kepler's equation (two-body)",
+        unit: "m",
+        expected: 0.0,
+        got: err,
+        tolerance: Tolerance::Abs(1.0),
+        decimals: 4,
+    }]);
 }
 
 #[test]
@@ -73,7 +80,16 @@ fn analytic_kepler_backward_propagation_within_1_m() {
     println!(
         "analytic Kepler, hyperbola 1 day backward: position error {err:.4} m (tolerance 1 m)"
     );
-    assert!(err <= 1.0, "expected within 1 m, got {err} m");
+    verify(&[Check {
+        test: "analytic_kepler_backward_propagation_within_1_m",
+        case: "hyperbola e = 3.9, 1 day backward from periapsis: position error".into(),
+        truth: "Kepler's equation (two-body)",
+        unit: "m",
+        expected: 0.0,
+        got: err,
+        tolerance: Tolerance::Abs(1.0),
+        decimals: 6,
+    }]);
 }
 
 /// With J2 only (no drag) the field is axisymmetric: h_z = (r × v)·ẑ is conserved, and the
@@ -114,7 +130,17 @@ fn analytic_j2_polar_momentum_conserved_and_nodal_regression_within_half_percent
     )
     .expect("integrates");
     println!("J2: max relative change of h_z {worst:.3e} (tolerance 1e-10)");
-    assert!(worst < 1e-10, "h_z not conserved: {worst}");
+    let test = "analytic_j2_polar_momentum_conserved_and_nodal_regression_within_half_percent";
+    let mut checks = vec![Check {
+        test: "analytic_j2_polar_momentum_conserved_and_nodal_regression_within_half_percent",
+        case: "largest relative change of h_z over 60 orbits".into(),
+        truth: "axisymmetric field (h_z conserved)",
+        unit: "",
+        expected: 0.0,
+        got: worst,
+        tolerance: Tolerance::Abs(1e-10),
+        decimals: 13,
+    }];
 
     // Least-squares slope of the node longitude at each ascending-node crossing.
     let pts: Vec<(f64, f64)> = sol
@@ -154,5 +180,15 @@ fn analytic_j2_polar_momentum_conserved_and_nodal_regression_within_half_percent
     println!(
         "J2 nodal regression: expected {expected:.6e} rad/s, got {rate:.6e} rad/s, relative difference {r:.2e} (tolerance 5e-3)"
     );
-    assert!(r < 5e-3, "expected {expected}, got {rate} ({r})");
+    checks.push(Check {
+        test,
+        case: "nodal regression rate over 60 orbits".into(),
+        truth: "J2 secular theory −(3/2) n J2 (R/p)² cos i",
+        unit: "deg/day",
+        expected: expected.to_degrees() * 86_400.0,
+        got: rate.to_degrees() * 86_400.0,
+        tolerance: Tolerance::Rel(5e-3),
+        decimals: 6,
+    });
+    verify(&checks);
 }

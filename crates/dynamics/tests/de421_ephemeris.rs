@@ -11,8 +11,8 @@
 mod common;
 
 use common::{
-    De421Row as Row, Largest, TABLE_BODIES, Worst, de421_reference as load, seconds_per_call,
-    worst_by_body,
+    De421Checks, De421Row as Row, Largest, TABLE_BODIES, Worst, de421_reference as load,
+    seconds_per_call, worst_by_body,
 };
 
 use marsnet_dynamics::ephemeris::frames::{
@@ -20,6 +20,7 @@ use marsnet_dynamics::ephemeris::frames::{
 };
 use marsnet_dynamics::ephemeris::{Body, Ephemeris, Vsop87Ephemeris};
 use marsnet_dynamics::time::tdb_seconds_from_jd_tdb;
+use marsnet_validation::verify;
 use nalgebra::Vector3;
 
 /// Spec acceptance: VSOP87 position within 150 km of DE421.
@@ -101,8 +102,16 @@ fn vsop87_positions_and_velocities_match_de421() {
         "worst |dv| = {:.5} m/s ({dv_body} at JD {:.3}), tolerance {} m/s",
         dv.diff, dv.jd, VELOCITY_TOL_M_S
     );
-    assert!(dr.diff < POSITION_TOL_M, "position tolerance exceeded");
-    assert!(dv.diff < VELOCITY_TOL_M_S, "velocity tolerance exceeded");
+    verify(
+        &De421Checks {
+            test: "vsop87_positions_and_velocities_match_de421",
+            truth: "JPL DE421 (44 epochs 2000–2030, scripts/de421/)",
+            position_tol_m: POSITION_TOL_M,
+            velocity_tol_m_s: VELOCITY_TOL_M_S,
+            decimals: [0, 5],
+        }
+        .of(&worst),
+    );
 }
 
 #[test]

@@ -24,7 +24,8 @@
 mod common;
 
 use common::{
-    TABLE_BODIES, de421_kernel as kernel, de421_reference as load, seconds_per_call, worst_by_body,
+    De421Checks, TABLE_BODIES, de421_kernel as kernel, de421_reference as load, seconds_per_call,
+    worst_by_body,
 };
 
 use std::path::Path;
@@ -33,6 +34,7 @@ use marsnet_dynamics::ephemeris::spk::{NAIF_EARTH, NAIF_JUPITER_BARYCENTER, NAIF
 use marsnet_dynamics::ephemeris::{
     AU_M, Body, Ephemeris, EphemerisError, SpkEphemeris, TabulatedEphemeris,
 };
+use marsnet_validation::verify;
 use nalgebra::Vector3;
 
 /// Position tolerance, m (see `de421_bsp_matches_reference_table` for the measured worst case
@@ -101,20 +103,16 @@ fn de421_bsp_matches_reference_table() {
         );
     }
     println!("tolerances: {POSITION_TOL_M} m, {VELOCITY_TOL_M_S} m/s");
-    for (body, w) in TABLE_BODIES.into_iter().zip(&worst) {
-        assert!(
-            w.r.diff < POSITION_TOL_M,
-            "{body}: position differs by {} m at JD {}",
-            w.r.diff,
-            w.r.jd
-        );
-        assert!(
-            w.v.diff < VELOCITY_TOL_M_S,
-            "{body}: velocity differs by {} m/s at JD {}",
-            w.v.diff,
-            w.v.jd
-        );
-    }
+    verify(
+        &De421Checks {
+            test: "de421_bsp_matches_reference_table",
+            truth: "the DE421 table (de421.bsp read by anise vs jplephem)",
+            position_tol_m: POSITION_TOL_M,
+            velocity_tol_m_s: VELOCITY_TOL_M_S,
+            decimals: [7, 13],
+        }
+        .of(&worst),
+    );
 }
 
 #[test]

@@ -8,6 +8,7 @@ mod common;
 use marsnet_link::design::{EVENT_KEYS, LinkDesign, run};
 use marsnet_link::relay::AssetGeometry;
 use marsnet_link::scenario::LinkScenario;
+use marsnet_validation::{Check, Tolerance, verify};
 
 fn design() -> LinkDesign {
     run(&LinkScenario::default()).unwrap()
@@ -86,7 +87,16 @@ fn timing_margin_is_thirty_seconds_of_mean_anomaly() {
     let expected = 360.0 * 30.0 / p;
     let got = d.phasing.window.unwrap().margin_deg;
     println!("margin: expected {expected:.4} deg (Kepler), got {got:.4} deg");
-    assert!((got - expected).abs() / expected < 3e-3);
+    verify(&[Check {
+        test: "timing_margin_is_thirty_seconds_of_mean_anomaly",
+        case: "MRO: ±30 s timing margin as mean anomaly (paper: 1.6°)".into(),
+        truth: "Kepler's third law, 360° · 30 s / P",
+        unit: "deg",
+        expected,
+        got,
+        tolerance: Tolerance::Rel(3e-3),
+        decimals: 4,
+    }]);
 }
 
 /// At the window edges the guideline flips (truth: the guideline evaluated directly on the

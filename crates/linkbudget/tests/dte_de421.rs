@@ -33,6 +33,7 @@ use marsnet_linkbudget::assets::station::{
     EarthStation, LookAngles, MarsLook, MarsSite, SubPoint, sub_mars_point,
 };
 use marsnet_scenario::table::{Columns, TableLayout, TextTable};
+use marsnet_validation::{Check, Tolerance, verify};
 
 /// The acceptance tolerance on every angle, degrees.
 const ANGLE_TOL_DEG: f64 = 0.05;
@@ -254,7 +255,18 @@ impl Worst {
     }
 }
 
-fn check(eph: &dyn Ephemeris, label: &str) {
+/// One comparison with the reference table: the test making it and the ephemeris it uses.
+struct Run<'e> {
+    /// The test function (its harness rows carry this name).
+    test: &'static str,
+    label: &'static str,
+    eph: &'e dyn Ephemeris,
+}
+
+/// Compares `run`'s geometry with the reference table at every epoch and checks the worst
+/// difference of each quantity (and of TDB) against its tolerance.
+fn check(run: Run<'_>) {
+    let Run { test, label, eph } = run;
     let r = reference();
     let gb = EarthStation::green_bank();
     let ef = EarthStation::effelsberg();
@@ -295,26 +307,37 @@ fn check(eph: &dyn Ephemeris, label: &str) {
             q.name, x.diff, q.unit, q.tol, x.utc, x.expected, x.got
         );
     }
-    assert!(worst_tdb_s < 1e-3, "TDB disagrees by {worst_tdb_s} s");
-    for x in &worst {
-        let q = x.quantity;
-        assert!(
-            x.diff.abs() <= q.tol,
-            "[{label}] {}: {:+.6} {} exceeds {} at {} (expected {}, got {})",
-            q.name,
-            x.diff,
-            q.unit,
-            q.tol,
-            x.utc,
-            x.expected,
-            x.got
-        );
-    }
+    let truth = "skyfield + DE421 (scripts/dte/, 66 epochs)";
+    let mut checks = vec![Check {
+        test,
+        case: "TDB from UTC (hifitime vs skyfield): worst difference".into(),
+        truth,
+        unit: "s",
+        expected: 0.0,
+        got: worst_tdb_s,
+        tolerance: Tolerance::Abs(1e-3),
+        decimals: 9,
+    }];
+    checks.extend(worst.iter().map(|x| Check {
+        test,
+        case: format!("{}: worst difference ({})", x.quantity.name, x.utc),
+        truth,
+        unit: x.quantity.unit,
+        expected: 0.0,
+        got: x.diff,
+        tolerance: Tolerance::Abs(x.quantity.tol),
+        decimals: 6,
+    }));
+    verify(&checks);
 }
 
 #[test]
 fn dte_geometry_vsop87_matches_de421_reference() {
-    check(&Vsop87Ephemeris::new(), "VSOP87");
+    check(Run {
+        test: "dte_geometry_vsop87_matches_de421_reference",
+        label: "VSOP87",
+        eph: &Vsop87Ephemeris::new(),
+    });
 }
 
 #[test]
@@ -329,5 +352,9 @@ fn dte_geometry_spk_de421_matches_de421_reference() {
         ),
     };
     let eph = SpkEphemeris::open(&path).expect("open de421.bsp");
-    check(&eph, "SPK de421.bsp");
+    check(Run {
+        test: "dte_geometry_spk_de421_matches_de421_reference",
+        label: "SPK de421.bsp",
+        eph: &eph,
+    });
 }

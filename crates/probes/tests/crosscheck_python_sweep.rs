@@ -14,12 +14,17 @@ mod common;
 
 use marsnet_dynamics::sphere::{LatLon, distance_m};
 use marsnet_probes::sweep;
+use marsnet_validation::{Check, Tolerance, verify};
 
 const REFERENCE: &str = include_str!("../../../scripts/crosscheck/sweep_reference.json");
 
 #[test]
 fn crosscheck_python_dop853_all_table1_cases_sites_within_half_metre() {
-    compare(common::cerberus(), 0.5);
+    compare(Run {
+        test: "crosscheck_python_dop853_all_table1_cases_sites_within_half_metre",
+        sc: common::cerberus(),
+        tol_m: 0.5,
+    });
 }
 
 #[test]
@@ -30,10 +35,25 @@ fn crosscheck_python_dop853_tight_tolerances_sites_within_5_cm() {
     sc.integrator.rtol = 1e-12;
     sc.integrator.atol_position_m = 1e-5;
     sc.integrator.atol_velocity_m_s = 1e-8;
-    compare(sc, 0.05);
+    compare(Run {
+        test: "crosscheck_python_dop853_tight_tolerances_sites_within_5_cm",
+        sc,
+        tol_m: 0.05,
+    });
 }
 
-fn compare(sc: marsnet_probes::TargetScenario, tol_m: f64) {
+/// One comparison with the Python reference: the test making it, marsnet's scenario (its
+/// integrator tolerances) and the tolerance on the landing sites.
+struct Run {
+    /// The test function (its harness rows carry this name).
+    test: &'static str,
+    sc: marsnet_probes::TargetScenario,
+    /// Landing-site tolerance, m (distances are always held to 0.5 m).
+    tol_m: f64,
+}
+
+fn compare(run: Run) {
+    let Run { test, sc, tol_m } = run;
     let reference: serde_json::Value = serde_json::from_str(REFERENCE).expect("reference JSON");
     let models = sc.models().expect("models");
     let result = sweep::run(&models, &sc.sweep).expect("sweep");
@@ -58,11 +78,10 @@ fn compare(sc: marsnet_probes::TargetScenario, tol_m: f64) {
                 row.max_distance_km
             };
             let diff_m = (got - expected).abs() * 1000.0;
+            if diff_m > worst_dist {
+                println!("{vj} cm/s E-{sep} {key}: expected {expected} km got {got} km");
+            }
             worst_dist = worst_dist.max(diff_m);
-            assert!(
-                diff_m <= 0.5,
-                "{vj} cm/s E-{sep} {key}: expected {expected} km got {got} km"
-            );
         }
         let probes = c["probes"].as_array().expect("probes");
         for (p, site) in probes.iter().zip(&row.sites) {
@@ -72,16 +91,17 @@ fn compare(sc: marsnet_probes::TargetScenario, tol_m: f64) {
             );
             let got = LatLon::from_deg(site.lat_deg, site.lon_deg);
             let d = distance_m(truth, got, r_m);
+            if d > worst_site {
+                println!(
+                    "{vj} cm/s E-{sep} probe {}: expected ({}, {}) got ({}, {}), {d} m apart",
+                    site.probe,
+                    truth.lat_deg(),
+                    truth.lon_deg(),
+                    site.lat_deg,
+                    site.lon_deg
+                );
+            }
             worst_site = worst_site.max(d);
-            assert!(
-                d <= tol_m,
-                "{vj} cm/s E-{sep} probe {}: expected ({}, {}) got ({}, {}), {d} m apart",
-                site.probe,
-                truth.lat_deg(),
-                truth.lon_deg(),
-                site.lat_deg,
-                site.lon_deg
-            );
         }
     }
     let nominal = &reference["nominal"]["from_entry"];
@@ -92,8 +112,38 @@ fn compare(sc: marsnet_probes::TargetScenario, tol_m: f64) {
         "vs Python DOP853: worst landing-site difference {worst_site:.3} m, worst distance difference {worst_dist:.3} m (tolerance {tol_m} m); nominal impact {:.6} s vs {t_ref:.6} s",
         result.nominal.impact_s
     );
-    assert!(
-        (result.nominal.impact_s - t_ref).abs() < 1e-3,
-        "nominal impact time differs"
-    );
+    let truth = "independent Python model (SciPy DOP853, scripts/crosscheck/)";
+    let n = cases.len();
+    verify(&[
+        Check {
+            test,
+            case: format!("worst landing-site difference over {n} cases"),
+            truth,
+            unit: "m",
+            expected: 0.0,
+            got: worst_site,
+            tolerance: Tolerance::Abs(tol_m),
+            decimals: 4,
+        },
+        Check {
+            test,
+            case: format!("worst min/max distance difference over {n} cases"),
+            truth,
+            unit: "m",
+            expected: 0.0,
+            got: worst_dist,
+            tolerance: Tolerance::Abs(0.5),
+            decimals: 4,
+        },
+        Check {
+            test,
+            case: "nominal impact time from entry".into(),
+            truth,
+            unit: "s",
+            expected: t_ref,
+            got: result.nominal.impact_s,
+            tolerance: Tolerance::Abs(1e-3),
+            decimals: 6,
+        },
+    ]);
 }

@@ -8,6 +8,7 @@ use marsnet_dynamics::integrator::{Direction, Event, Options, integrate};
 use marsnet_dynamics::sphere::{LatLon, distance_m};
 use marsnet_dynamics::{PlanetRelative, SphericalEom, Vehicle};
 use marsnet_probes::delivery::{Delivery, Outcome};
+use marsnet_validation::{Check, Tolerance, verify};
 use nalgebra::Vector6;
 
 fn spherical_landing(
@@ -43,7 +44,26 @@ fn spherical_landing(
     )
 }
 
-fn compare(label: &str, vehicle: Vehicle, t0: f64, use_carrier: bool) {
+/// One comparison: the test that makes it, what flies, and from where.
+struct Case {
+    /// The test function (its harness rows carry this name).
+    test: &'static str,
+    label: &'static str,
+    vehicle: Vehicle,
+    t0: f64,
+    /// Start from the carrier at `t0` (else from the entry state).
+    use_carrier: bool,
+}
+
+/// Fly `case` with both formulations and check the landing sites and impact times agree.
+fn compare(case: Case) {
+    let Case {
+        test,
+        label,
+        vehicle,
+        t0,
+        use_carrier,
+    } = case;
     let mut sc = common::cerberus();
     sc.integrator.rtol = 1e-12;
     sc.integrator.atol_position_m = 1e-5;
@@ -83,21 +103,40 @@ fn compare(label: &str, vehicle: Vehicle, t0: f64, use_carrier: bool) {
         site_s.lat_deg(),
         site_s.lon_deg()
     );
-    assert!(miss <= 10.0, "{label}: landing sites differ by {miss} m");
-    assert!(
-        (tc - ts).abs() < 0.01,
-        "{label}: impact times differ: {tc} vs {ts}"
-    );
+    let truth = "the other formulation (Cartesian vs spherical Eqs. 11–13)";
+    verify(&[
+        Check {
+            test,
+            case: format!("{label}: distance between the landing sites"),
+            truth,
+            unit: "m",
+            expected: 0.0,
+            got: miss,
+            tolerance: Tolerance::Abs(10.0),
+            decimals: 4,
+        },
+        Check {
+            test,
+            case: format!("{label}: impact time, spherical − Cartesian"),
+            truth,
+            unit: "s",
+            expected: 0.0,
+            got: ts - tc,
+            tolerance: Tolerance::Abs(0.01),
+            decimals: 6,
+        },
+    ]);
 }
 
 #[test]
 fn formulations_cartesian_vs_spherical_e_minus_1_day_to_impact_within_10_m() {
-    compare(
-        "ballistic probe, E-1 day",
-        Vehicle::ballistic(10.0),
-        -86_400.0,
-        true,
-    );
+    compare(Case {
+        test: "formulations_cartesian_vs_spherical_e_minus_1_day_to_impact_within_10_m",
+        label: "ballistic probe, E-1 day",
+        vehicle: Vehicle::ballistic(10.0),
+        t0: -86_400.0,
+        use_carrier: true,
+    });
 }
 
 #[test]
@@ -108,10 +147,11 @@ fn formulations_cartesian_vs_spherical_lifting_entry_within_10_m() {
         lift_to_drag: 0.25,
         bank_rad: 110f64.to_radians(),
     };
-    compare(
-        "lifting carrier (L/D 0.25, bank 110 deg), entry to impact",
-        v,
-        0.0,
-        false,
-    );
+    compare(Case {
+        test: "formulations_cartesian_vs_spherical_lifting_entry_within_10_m",
+        label: "lifting carrier (L/D 0.25, bank 110°), entry to impact",
+        vehicle: v,
+        t0: 0.0,
+        use_carrier: false,
+    });
 }

@@ -6,6 +6,7 @@ use marsnet_dynamics::CartesianEom;
 use marsnet_dynamics::integrator::{DenseSegment, Direction, Event, integrate};
 use marsnet_dynamics::trajectory::{Landing, fly_to_surface_with, propagate_to};
 use marsnet_probes::delivery::Delivery;
+use marsnet_validation::{Check, Tolerance, verify};
 use nalgebra::Vector6;
 
 #[test]
@@ -28,7 +29,16 @@ fn reversibility_backward_then_forward_returns_to_entry_within_1_m() {
         "E-1 day and back at default tolerances: position {dr:.4} m (tolerance 1 m), velocity {dv:.3e} m/s; carrier at E-1 day is {:.0} km from Mars",
         back.fixed_rows::<3>(0).norm() / 1000.0
     );
-    assert!(dr <= 1.0, "expected return within 1 m, got {dr} m");
+    verify(&[Check {
+        test: "reversibility_backward_then_forward_returns_to_entry_within_1_m",
+        case: "entry → E-1 day → entry at default tolerances: position difference".into(),
+        truth: "time reversibility of the flow",
+        unit: "m",
+        expected: 0.0,
+        got: dr,
+        tolerance: Tolerance::Abs(1.0),
+        decimals: 4,
+    }]);
 }
 
 #[test]
@@ -76,7 +86,16 @@ fn bisection_on_dense_output_agrees_with_impact_event_within_1_ms() {
         0.5 * (a + b),
         dt
     );
-    assert!(dt <= 1e-3, "impact time off by {dt} s");
+    let mut checks = vec![Check {
+        test: "bisection_on_dense_output_agrees_with_impact_event_within_1_ms",
+        case: "impact time, event − bisection".into(),
+        truth: "bisection of the altitude on the dense output (to 1e-9 s)",
+        unit: "s",
+        expected: 0.0,
+        got: t_s - 0.5 * (a + b),
+        tolerance: Tolerance::Abs(1e-3),
+        decimals: 12,
+    }];
 
     // And independently of the dense output: re-integrate to exactly the event time without
     // events; the altitude there must be within |ḣ|·1 ms of zero.
@@ -89,10 +108,19 @@ fn bisection_on_dense_output_agrees_with_impact_event_within_1_ms() {
         "altitude at the event time by re-integration: {alt:.4} m; |hdot| x 1 ms = {:.4} m",
         hdot.abs() * 1e-3
     );
-    assert!(
-        alt.abs() <= hdot.abs() * 1e-3,
-        "altitude {alt} m at the located impact time"
-    );
+    checks.push(Check {
+        test: "bisection_on_dense_output_agrees_with_impact_event_within_1_ms",
+        case:
+            "altitude at the event time, re-integrated without events (tolerance: 1 ms of descent)"
+                .into(),
+        truth: "the surface (altitude 0)",
+        unit: "m",
+        expected: 0.0,
+        got: alt,
+        tolerance: Tolerance::Abs(hdot.abs() * 1e-3),
+        decimals: 6,
+    });
+    verify(&checks);
 }
 
 #[test]

@@ -6,6 +6,7 @@ mod common;
 
 use marsnet_dynamics::sphere::{LatLon, distance_m};
 use marsnet_stats::Shard;
+use marsnet_validation::{Check, Tolerance, verify};
 
 fn sites(sc: &marsnet_probes::TargetScenario) -> (Vec<String>, Vec<Vec<[f64; 2]>>) {
     let (design, records) = common::run_mc(sc, Shard::whole());
@@ -38,13 +39,24 @@ fn recoil_balanced_pairs_change_nothing_and_first_pair_is_untouched() {
     let (_, on) = sites(&sc);
     // Forward coasting between jettisons instead of independent back-propagations changes
     // the carrier path only by integration error (~0.1 m per leg at the default tolerances).
+    let mut checks = Vec::new();
     for (k, name) in probes.iter().enumerate() {
         let d = worst_shift_m(&off, &on, k);
         println!(
             "balanced pairs, probe {name}: largest site shift with recoil on {d:.3} m (tolerance 0.5 m)"
         );
-        assert!(d < 0.5, "probe {name}: {d} m");
+        checks.push(Check {
+            test: "recoil_balanced_pairs_change_nothing_and_first_pair_is_untouched",
+            case: format!("balanced pairs, probe {name}: largest site shift with recoil on"),
+            truth: "momentum conservation (a balanced pair does not recoil)",
+            unit: "m",
+            expected: 0.0,
+            got: d,
+            tolerance: Tolerance::Abs(0.5),
+            decimals: 3,
+        });
     }
+    verify(&checks);
 }
 
 #[test]
@@ -58,13 +70,20 @@ fn recoil_unbalanced_light_carrier_moves_later_pairs_only() {
     sc.mc.carrier_mass_kg = 3000.0;
     let (_, heavy) = sites(&sc);
     // Pair B (E-3.13 d) leaves first: its probes see no recoil at all.
+    let test = "recoil_unbalanced_light_carrier_moves_later_pairs_only";
+    let mut checks = Vec::new();
     for name in ["B", "-B"] {
         let k = probes.iter().position(|p| p == name).expect("probe");
-        assert_eq!(
-            worst_shift_m(&off, &light, k),
-            0.0,
-            "{name} jettisons first and must be untouched"
-        );
+        checks.push(Check {
+            test: "recoil_unbalanced_light_carrier_moves_later_pairs_only",
+            case: format!("probe {name} (first pair), 100 kg carrier: largest site shift"),
+            truth: "causality (the first pair leaves before any recoil)",
+            unit: "m",
+            expected: 0.0,
+            got: worst_shift_m(&off, &light, k),
+            tolerance: Tolerance::Abs(0.0),
+            decimals: 3,
+        });
     }
     for name in ["A", "-A", "C", "-C"] {
         let k = probes.iter().position(|p| p == name).expect("probe");
@@ -75,13 +94,28 @@ fn recoil_unbalanced_light_carrier_moves_later_pairs_only() {
         println!(
             "probe {name}: largest site shift from recoil: {l:.1} m (100 kg carrier), {h:.2} m (3000 kg carrier)"
         );
-        assert!(
-            l > 50.0,
-            "{name}: a 100 kg carrier's recoil should move later probes, got {l} m"
-        );
-        assert!(
-            h < l / 5.0,
-            "{name}: recoil must shrink with carrier mass ({h} vs {l})"
-        );
+        checks.push(Check {
+            test,
+            case: format!("probe {name}, 100 kg carrier: largest site shift"),
+            truth: "momentum conservation (a light carrier recoils)",
+            unit: "m",
+            expected: 50.0,
+            got: l,
+            tolerance: Tolerance::Above,
+            decimals: 1,
+        });
+        checks.push(Check {
+            test,
+            case: format!(
+                "probe {name}, 3000 kg carrier: largest site shift (bound: 1/5 of the 100 kg one)"
+            ),
+            truth: "momentum conservation (recoil shrinks with carrier mass)",
+            unit: "m",
+            expected: l / 5.0,
+            got: h,
+            tolerance: Tolerance::Below,
+            decimals: 2,
+        });
     }
+    verify(&checks);
 }

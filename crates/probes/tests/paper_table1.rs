@@ -68,6 +68,7 @@ fn paper_section3_distances_scale_linearly_with_speed_and_time() {
         .filter(|r| r.case.separation_days == 1.0)
         .collect();
     let per_cm_s = e1[0].min_distance_km / e1[0].case.vj_cm_s;
+    let mut checks = Vec::new();
     for r in &e1 {
         let expected = per_cm_s * r.case.vj_cm_s;
         let rel = common::rel(r.min_distance_km, expected);
@@ -78,12 +79,21 @@ fn paper_section3_distances_scale_linearly_with_speed_and_time() {
             expected,
             100.0 * rel
         );
-        assert!(
-            rel < 0.01,
-            "not linear in Vj: expected {expected} got {}",
-            r.min_distance_km
-        );
+        checks.push(Check {
+            test: "paper_section3_distances_scale_linearly_with_speed_and_time",
+            case: format!(
+                "min distance, {} cm/s at E-1 d, vs proportional to Vj",
+                r.case.vj_cm_s
+            ),
+            truth: "Albert & Schaub §III (linear in Vj)",
+            unit: "km",
+            expected,
+            got: r.min_distance_km,
+            tolerance: Tolerance::Rel(0.01),
+            decimals: 3,
+        });
     }
+    verify(&checks);
     let t10: Vec<_> = result
         .rows
         .iter()

@@ -27,17 +27,39 @@ pub enum Tolerance {
     Abs(f64),
     /// |got − expected| ≤ value · |expected|.
     Rel(f64),
+    /// got < expected: `expected` is a strict upper bound (a claim "below X").
+    Below,
+    /// got > expected: `expected` is a strict lower bound (a claim "above X").
+    Above,
 }
 
 impl fmt::Display for Tolerance {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Tolerance::Abs(v) => write!(f, "±{v}"),
+            Tolerance::Abs(v) => write!(f, "±{}", significant(*v, 6)),
             Tolerance::Rel(v) => {
                 let pct = (v * 100.0 * 1e9).round() / 1e9;
                 write!(f, "±{pct} %")
             }
+            Tolerance::Below => write!(f, "< expected"),
+            Tolerance::Above => write!(f, "> expected"),
         }
+    }
+}
+
+/// `v` to `digits` significant digits, without trailing zeros (`0.0738938`, `50000`,
+/// `0.000000000001`): a computed tolerance shows as a readable number.
+fn significant(v: f64, digits: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return v.to_string();
+    }
+    let magnitude = v.abs().log10().floor() as i32;
+    let decimals = (digits - 1 - magnitude).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
     }
 }
 
@@ -70,11 +92,13 @@ impl Check {
 
     /// Whether `got` is within the tolerance of `expected` (false for a non-finite `got`).
     pub fn passes(&self) -> bool {
-        let allowed = match self.tolerance {
-            Tolerance::Abs(v) => v,
-            Tolerance::Rel(v) => v * self.expected.abs(),
+        let within = match self.tolerance {
+            Tolerance::Abs(v) => self.error().abs() <= v,
+            Tolerance::Rel(v) => self.error().abs() <= v * self.expected.abs(),
+            Tolerance::Below => self.got < self.expected,
+            Tolerance::Above => self.got > self.expected,
         };
-        self.got.is_finite() && self.error().abs() <= allowed
+        self.got.is_finite() && within
     }
 
     fn value(&self, v: f64) -> String {
@@ -219,6 +243,35 @@ mod tests {
         assert!(c(10.1, Tolerance::Rel(0.01)).passes());
         assert!(!c(10.2, Tolerance::Rel(0.01)).passes());
         assert!(!c(f64::NAN, Tolerance::Abs(1e9)).passes());
+    }
+
+    #[test]
+    fn absolute_tolerance_shows_six_significant_digits() {
+        assert_eq!(Tolerance::Abs(1.0079445119942165).to_string(), "±1.00794");
+        assert_eq!(Tolerance::Abs(0.0738938249194085).to_string(), "±0.0738938");
+        assert_eq!(Tolerance::Abs(50000.0).to_string(), "±50000");
+        assert_eq!(Tolerance::Abs(1e-12).to_string(), "±0.000000000001");
+        assert_eq!(Tolerance::Abs(0.12).to_string(), "±0.12");
+        assert_eq!(Tolerance::Abs(0.0).to_string(), "±0");
+    }
+
+    #[test]
+    fn one_sided_bounds_are_strict() {
+        assert!(c(9.99, Tolerance::Below).passes());
+        assert!(!c(10.0, Tolerance::Below).passes());
+        assert!(c(-1e9, Tolerance::Below).passes());
+        assert!(!c(f64::NAN, Tolerance::Below).passes());
+        assert!(c(10.01, Tolerance::Above).passes());
+        assert!(!c(10.0, Tolerance::Above).passes());
+        assert!(!c(f64::INFINITY, Tolerance::Above).passes());
+        assert_eq!(
+            c(3.85, Tolerance::Below).row(),
+            "| `unit_case` | x | hand | 10.000 km | 3.850 km | < expected |"
+        );
+        assert_eq!(
+            c(12.0, Tolerance::Above).row(),
+            "| `unit_case` | x | hand | 10.000 km | 12.000 km | > expected |"
+        );
     }
 
     #[test]

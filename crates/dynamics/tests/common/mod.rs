@@ -4,6 +4,7 @@
 
 use marsnet_dynamics::ephemeris::{Body, Ephemeris};
 use marsnet_dynamics::time::tdb_seconds_from_jd_tdb;
+use marsnet_validation::{Check, Tolerance};
 use nalgebra::Vector3;
 
 /// One row of the committed DE421 reference table.
@@ -161,6 +162,52 @@ impl Worst {
     pub fn add(&mut self, row: &De421Row, r_m: Vector3<f64>, v_m_s: Vector3<f64>) {
         self.r.add(row.jd_tdb, row.r_m, r_m);
         self.v.add(row.jd_tdb, row.v_m_s, v_m_s);
+    }
+}
+
+/// A comparison with the DE421 table as harness checks: the test making it, its truth and
+/// tolerances, and the decimals of its rows.
+pub struct De421Checks {
+    /// The test function (its harness rows carry this name).
+    pub test: &'static str,
+    /// What marsnet's side is (`VSOP87`, `de421.bsp`) and the table.
+    pub truth: &'static str,
+    /// Position tolerance, m.
+    pub position_tol_m: f64,
+    /// Velocity tolerance, m/s.
+    pub velocity_tol_m_s: f64,
+    /// Decimals of the position (m) and velocity (m/s) rows.
+    pub decimals: [usize; 2],
+}
+
+impl De421Checks {
+    /// Per body of [`TABLE_BODIES`]: its worst position and velocity differences.
+    pub fn of(&self, worst: &[Worst; 2]) -> Vec<Check> {
+        let mut checks = Vec::new();
+        for (body, w) in TABLE_BODIES.into_iter().zip(worst) {
+            for (what, unit, l, tol, decimals) in [
+                ("position", "m", &w.r, self.position_tol_m, self.decimals[0]),
+                (
+                    "velocity",
+                    "m/s",
+                    &w.v,
+                    self.velocity_tol_m_s,
+                    self.decimals[1],
+                ),
+            ] {
+                checks.push(Check {
+                    test: self.test,
+                    case: format!("{body}: worst {what} difference (JD {:.3})", l.jd),
+                    truth: self.truth,
+                    unit,
+                    expected: 0.0,
+                    got: l.diff,
+                    tolerance: Tolerance::Abs(tol),
+                    decimals,
+                });
+            }
+        }
+        checks
     }
 }
 
