@@ -56,6 +56,54 @@ fn cli_malformed_scenario_exits_2_naming_file_line_and_key() {
 }
 
 #[test]
+fn cli_entry_tables_name_the_line_and_key_of_an_unknown_or_bad_key() {
+    // Both `[entry]` readers (target's EntryInterface, link's EntryState) read key by key over
+    // their defaults; the error must still point at the offending key, as a derived reader does.
+    let tmp = tempfile::tempdir().expect("tempdir");
+    write(
+        tmp.path(),
+        "link.toml",
+        "[edl.entry]\nfpa_deg = -11.5\nfoo = 1\n",
+    );
+    write(
+        tmp.path(),
+        "frame.toml",
+        "[edl.entry]\nvelocity_frame = \"sideways\"\n",
+    );
+    write(
+        tmp.path(),
+        "target.toml",
+        "[entry]\nvelocity_frame = \"inertial\"\n",
+    );
+    let cases: [(&str, &str, &[&str]); 3] = [
+        (
+            "link",
+            "link.toml",
+            &["line 3", "key `foo`", "velocity_frame"],
+        ),
+        (
+            "link",
+            "frame.toml",
+            &["line 2", "key `velocity_frame`", "planet-relative"],
+        ),
+        (
+            "target",
+            "target.toml",
+            &["line 2", "key `velocity_frame`", "heading_deg"],
+        ),
+    ];
+    for (command, file, needles) in cases {
+        let sub = if command == "link" { "design" } else { "sweep" };
+        marsnet_fails(
+            &[command, sub, "--config", file, "--out", "run"],
+            tmp.path(),
+            2,
+            needles,
+        );
+    }
+}
+
+#[test]
 fn cli_analysis_failure_exits_1_and_leaves_nothing() {
     // A grazing entry skips out: the central trajectory misses the planet.
     let tmp = tempfile::tempdir().expect("tempdir");

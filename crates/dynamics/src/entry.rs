@@ -71,6 +71,39 @@ const STATE_KEYS: &[&str] = &[
     "velocity_frame",
 ];
 
+/// A key of an entry table, read as an identifier so that an unknown key fails while the
+/// key itself is read (the TOML error then points at the key, as serde's derive does).
+struct EntryKey(String);
+
+/// Reads an [`EntryKey`]: one of `allowed`, else `unknown_field`.
+struct EntryKeySeed {
+    allowed: &'static [&'static str],
+}
+
+impl<'de> de::DeserializeSeed<'de> for EntryKeySeed {
+    type Value = EntryKey;
+
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<EntryKey, D::Error> {
+        d.deserialize_identifier(self)
+    }
+}
+
+impl Visitor<'_> for EntryKeySeed {
+    type Value = EntryKey;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("an entry interface key")
+    }
+
+    fn visit_str<E: de::Error>(self, key: &str) -> Result<EntryKey, E> {
+        if self.allowed.contains(&key) {
+            Ok(EntryKey(key.to_string()))
+        } else {
+            Err(E::unknown_field(key, self.allowed))
+        }
+    }
+}
+
 /// Reads an entry table key by key over defaults: the six keys of [`EntryInterface`] and, when
 /// `frame` is given (an [`EntryState`]), `velocity_frame`. Unknown keys are errors naming the
 /// allowed ones.
@@ -87,8 +120,13 @@ impl<'de> Visitor<'de> for EntryVisitor {
     }
 
     fn visit_map<A: MapAccess<'de>>(mut self, mut map: A) -> Result<Self::Value, A::Error> {
+        let allowed = if self.frame.is_some() {
+            STATE_KEYS
+        } else {
+            INTERFACE_KEYS
+        };
         let e = &mut self.interface;
-        while let Some(key) = map.next_key::<String>()? {
+        while let Some(EntryKey(key)) = map.next_key_seed(EntryKeySeed { allowed })? {
             let slot = match key.as_str() {
                 "altitude_m" => &mut e.altitude_m,
                 "lat_deg" => &mut e.lat_deg,
@@ -96,17 +134,10 @@ impl<'de> Visitor<'de> for EntryVisitor {
                 "speed_m_s" => &mut e.speed_m_s,
                 "fpa_deg" => &mut e.fpa_deg,
                 "heading_deg" => &mut e.heading_deg,
-                "velocity_frame" if self.frame.is_some() => {
+                _ => {
+                    // `velocity_frame`, the one other key `allowed` can hold.
                     self.frame = Some(map.next_value()?);
                     continue;
-                }
-                other => {
-                    let allowed = if self.frame.is_some() {
-                        STATE_KEYS
-                    } else {
-                        INTERFACE_KEYS
-                    };
-                    return Err(de::Error::unknown_field(other, allowed));
                 }
             };
             *slot = map.next_value()?;
