@@ -234,3 +234,31 @@ pub trait Study: Sync {
     /// A file that cannot be written.
     fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError>;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn trial_labels_are_the_count_keys_last_part() {
+        let info = StudyInfo::monte_carlo("tcm", "mc", "mc.samples", "mc.seed");
+        assert_eq!(info.label(), "samples");
+        assert_eq!(info.name(), "tcm mc");
+        let flat = StudyInfo::monte_carlo("toy", "mc", "trials", "seed");
+        assert_eq!(flat.label(), "trials");
+        assert_eq!(StudyInfo::design("link", "design").label(), "trials");
+    }
+
+    #[test]
+    fn shard_suffix_only_for_one_shard_of_several() {
+        let sc = ();
+        let whole = Context::quiet(&sc);
+        assert_eq!(whole.shard_suffix(), "");
+        let part = Context {
+            shard: Shard { index: 2, count: 3 },
+            ..Context::quiet(&sc)
+        };
+        assert!(part.is_sharded());
+        assert_eq!(part.shard_suffix(), " (shard 2/3)");
+    }
+}

@@ -307,4 +307,31 @@ mod tests {
             );
         }
     }
+
+    #[test]
+    fn unsigned_at_reads_dotted_integer_keys_only() {
+        #[derive(Serialize)]
+        struct Mc {
+            trials: u64,
+            beta: f64,
+        }
+        #[derive(Serialize)]
+        struct Top {
+            mc: Mc,
+            seed: u64,
+        }
+        let t = Top {
+            mc: Mc {
+                trials: 300,
+                beta: 1.5,
+            },
+            seed: 7,
+        };
+        assert_eq!(unsigned_at(&t, "mc.trials"), Some(300));
+        assert_eq!(unsigned_at(&t, "seed"), Some(7));
+        // A float, a missing key, a table and a path through a value are not counts.
+        for key in ["mc.beta", "mc.samples", "mc", "seed.x", ""] {
+            assert_eq!(unsigned_at(&t, key), None, "{key}");
+        }
+    }
 }
