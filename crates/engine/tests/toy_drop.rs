@@ -11,7 +11,7 @@ use marsnet_engine::{
 };
 use marsnet_output::CsvTable;
 use marsnet_output::scene::log_message;
-use marsnet_scenario::{Invalid, Validate, check};
+use marsnet_scenario::{Checks, Invalid, Rule, Validate};
 use marsnet_stats::{Summary, TrialStream};
 use serde::{Deserialize, Serialize};
 
@@ -46,6 +46,7 @@ impl Default for Drop {
 impl Validate for Drop {
     fn validate(&self) -> Vec<Invalid> {
         let mut v = Vec::new();
+        let mut c = Checks::new(&mut v);
         for (k, x) in [
             ("height_m", self.height_m),
             ("mass_kg", self.mass_kg),
@@ -53,7 +54,7 @@ impl Validate for Drop {
             ("density_kg_m3", self.density_kg_m3),
             ("cd", self.cd),
         ] {
-            check(&mut v, k, x, x > 0.0, "> 0");
+            c.check(k, x, Rule::positive("> 0"));
         }
         v
     }

@@ -35,4 +35,4 @@ pub use load::{Loaded, Origin, Source, load, unsigned_at};
 pub use locate::line_of_key;
 pub use overrides::{Override, OverrideError};
 pub use table::{ReadError, TableError, TableLayout, TextTable};
-pub use validate::{CheckedValue, Checks, Invalid, Rule, Validate, check, resolve_path};
+pub use validate::{CheckedValue, Checks, Invalid, Rule, Validate, resolve_path};

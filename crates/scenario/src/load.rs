@@ -182,7 +182,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Invalid, check};
+    use crate::{Checks, Invalid, Rule};
     use serde::Deserialize;
 
     #[derive(Debug, Serialize, Deserialize, PartialEq)]
@@ -207,12 +207,10 @@ mod tests {
     impl Validate for Sc {
         fn validate(&self) -> Vec<Invalid> {
             let mut v = Vec::new();
-            check(
-                &mut v,
+            Checks::new(&mut v).check(
                 "probe.beta_kg_m2",
                 self.probe.beta_kg_m2,
-                self.probe.beta_kg_m2 > 0.0,
-                "finite and > 0",
+                Rule::positive("finite and > 0"),
             );
             v
         }

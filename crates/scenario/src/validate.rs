@@ -262,11 +262,6 @@ macro_rules! check_field {
     };
 }
 
-/// Push a problem at `key` unless `value` is finite and satisfies `ok` ([`Checks::require`]).
-pub fn check(out: &mut Vec<Invalid>, key: &str, value: f64, ok: bool, allowed: &str) {
-    Checks::new(out).require(key, value, ok, allowed);
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
