@@ -16,7 +16,7 @@ pub struct Cli {
     #[arg(long, short, global = true)]
     pub quiet: bool,
     /// More detail on stderr.
-    #[arg(long, short, global = true)]
+    #[arg(long, short, global = true, conflicts_with = "quiet")]
     pub verbose: bool,
     /// The command.
     #[command(subcommand)]
@@ -45,7 +45,7 @@ pub enum Command {
         /// Output directory of the merged run.
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
-        /// Replace a non-empty output directory.
+        /// Replace a non-empty --out that marsnet wrote (never another folder, never a shard).
         #[arg(long)]
         force: bool,
     },
@@ -179,10 +179,12 @@ pub struct RunArgs {
     /// Override one scenario key, e.g. --set probe.beta_kg_m2=12 (repeatable, applied in order).
     #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
     pub overrides: Vec<Override>,
-    /// Output directory (default: marsnet-out/<command>-<subcommand>).
+    /// Output directory (default: marsnet-out/<command>-<subcommand>, where a previous marsnet
+    /// run is replaced).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Replace a non-empty output directory.
+    /// Replace a non-empty --out that marsnet wrote (it holds .marsnet-output); other folders
+    /// are never replaced.
     #[arg(long)]
     pub force: bool,
 }

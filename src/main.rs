@@ -15,6 +15,12 @@ use crate::exit::Failure;
 
 fn main() {
     let cli = Cli::parse();
+    // Ctrl-C, SIGTERM (timeout, a batch scheduler) and SIGHUP remove the run's staging folder.
+    if let Err(e) = marsnet_engine::remove_staging_on_signals() {
+        eprintln!(
+            "warning: cannot install signal handlers ({e}); an interrupted run may leave a .marsnet-partial folder"
+        );
+    }
     let ui = ui::Ui {
         quiet: cli.quiet,
         verbose: cli.verbose,

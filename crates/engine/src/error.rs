@@ -123,12 +123,7 @@ impl EngineError {
     pub fn is_input(&self) -> bool {
         match self {
             Self::Scenario(_) | Self::Usage(_) | Self::Shard { .. } | Self::Merge(_) => true,
-            Self::Output(e) => matches!(
-                e,
-                marsnet_output::OutputError::NotEmpty(_)
-                    | marsnet_output::OutputError::NotADirectory(_)
-                    | marsnet_output::OutputError::BadName(_)
-            ),
+            Self::Output(e) => e.is_input(),
             Self::Study { source, .. } => source.is_input(),
             Self::Mcap(_) | Self::Summary(_) => false,
         }

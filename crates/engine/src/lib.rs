@@ -52,6 +52,7 @@ mod study;
 pub use compute::{Computed, compute, plan};
 pub use error::{EngineError, StudyError};
 pub use manifest::{MANIFEST_FILE, ShardManifest, read_manifest};
+pub use marsnet_output::dir::{MARKER_FILE, remove_staging_on_signals};
 pub use merge::merge;
 pub use outputs::Outputs;
 pub use records::RECORDS_FILE;

@@ -24,9 +24,10 @@ pub struct RunRequest {
     pub scenario: ScenarioChoice,
     /// `--set` overrides, in order.
     pub overrides: Vec<Override>,
-    /// `--out` (default `marsnet-out/<command>-<subcommand>`, with `-shard-K-of-N` for a shard).
+    /// `--out` (default `marsnet-out/<command>-<subcommand>`, with `-shard-K-of-N` for a shard;
+    /// a previous marsnet run at the default is replaced).
     pub out: Option<PathBuf>,
-    /// `--force`.
+    /// `--force`: replace a non-empty `--out` that a marsnet run wrote (never another folder).
     pub force: bool,
     /// `--trials` / `--samples` / `--cases`.
     pub trials: Option<u64>,

@@ -88,6 +88,9 @@ pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, E
     let loaded = load::<S::Scenario>(&source(&info, &req.scenario)?, &overrides(&info, req)?)?;
     let plan = plan::<S>(&loaded.scenario).map_err(study_error(&info))?;
     let shard = req.shard.unwrap_or_else(Shard::whole);
+    // Without --out, the default folder is marsnet's own: a previous run there (marked) is
+    // replaced, as if --force were given; any other folder there is still refused.
+    let force = req.force || req.out.is_none();
     let out_path = req.out.clone().unwrap_or_else(|| {
         let base = format!("marsnet-out/{}-{}", info.command, info.subcommand);
         if shard == Shard::whole() {
@@ -105,7 +108,7 @@ pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, E
             info.label()
         )));
     }
-    let out = OutputDir::create(&out_path, req.force)?;
+    let out = OutputDir::create(&out_path, force)?;
     let ctx = Context {
         scenario: &loaded.scenario,
         scenario_name: &loaded.name,

@@ -1,0 +1,205 @@
+//! Issue 20 regression tests at the command line: the output folder (what `--force` replaces,
+//! links, `.`, a re-run of the default), interruption (SIGINT, SIGTERM, SIGKILL), a closed or
+//! full stdout, and conflicting flags. Each case failed before its fix.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use common::{marsnet, marsnet_fails, marsnet_ok, text, write};
+
+/// The staging and replaced folders marsnet has left in `dir`.
+fn leftovers(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .expect("read")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".marsnet-"))
+        .collect()
+}
+
+/// Start a long `target mc` into `dir/out`, and wait until its staging folder exists (the run is
+/// past its checks and computing).
+fn start_long_run(dir: &Path) -> Child {
+    let child = Command::new(env!("CARGO_BIN_EXE_marsnet"))
+        .args(["-q", "target", "mc", "--trials", "200000", "--out", "out"])
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    let started = Instant::now();
+    while leftovers(dir).is_empty() {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "no staging folder"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child
+}
+
+fn signal(child: &Child, name: &str) {
+    let ok = Command::new("kill")
+        .args([&format!("-{name}"), &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(ok.success());
+}
+
+#[test]
+fn cli_interrupted_runs_leave_no_staging_folder() {
+    for (sig, code) in [("INT", 130), ("TERM", 143)] {
+        let tmp = tempfile::tempdir().expect("tempdir");
+        let child = start_long_run(tmp.path());
+        signal(&child, sig);
+        let out = child.wait_with_output().expect("wait");
+        let err = text(&out.stderr);
+        println!("SIG{sig}: exit {:?}: {err}", out.status.code());
+        assert_eq!(out.status.code(), Some(code), "SIG{sig}: {err}");
+        assert!(err.contains("interrupted"), "{err}");
+        assert_eq!(leftovers(tmp.path()), Vec::<String>::new(), "SIG{sig}");
+        assert!(!tmp.path().join("out").exists());
+    }
+}
+
+#[test]
+fn cli_a_killed_runs_staging_folder_is_swept_by_the_next_run() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut child = start_long_run(tmp.path());
+    child.kill().expect("SIGKILL");
+    child.wait().expect("wait");
+    let left = leftovers(tmp.path());
+    assert_eq!(left.len(), 1, "SIGKILL cannot clean up: {left:?}");
+    marsnet_ok(&["-q", "target", "sweep", "--out", "next"], tmp.path());
+    assert_eq!(leftovers(tmp.path()), Vec::<String>::new());
+}
+
+#[test]
+fn cli_force_replaces_only_folders_marsnet_wrote() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    std::fs::create_dir(tmp.path().join("study")).expect("mkdir");
+    write(tmp.path(), "study/study.toml", "[mc]\ntrials = 4\n");
+    let err = marsnet_fails(
+        &["-q", "target", "sweep", "--out", "study", "--force"],
+        tmp.path(),
+        2,
+        &["was not written by marsnet", ".marsnet-output"],
+    );
+    assert!(err.contains("study"), "{err}");
+    assert!(
+        tmp.path().join("study/study.toml").is_file(),
+        "user file kept"
+    );
+    marsnet_ok(&["-q", "target", "sweep", "--out", "run"], tmp.path());
+    assert!(tmp.path().join("run/.marsnet-output").is_file());
+    marsnet_ok(
+        &["-q", "target", "sweep", "--out", "run", "--force"],
+        tmp.path(),
+    );
+    assert_eq!(leftovers(tmp.path()), Vec::<String>::new());
+}
+
+#[test]
+fn cli_links_dots_and_unwritable_places_are_refused_before_the_run() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    std::fs::create_dir(tmp.path().join("real")).expect("mkdir");
+    std::os::unix::fs::symlink("real", tmp.path().join("link")).expect("symlink");
+    std::os::unix::fs::symlink("nowhere", tmp.path().join("dangling")).expect("symlink");
+    for out in ["link", "dangling"] {
+        marsnet_fails(
+            &["-q", "target", "sweep", "--out", out, "--force"],
+            tmp.path(),
+            2,
+            &["symbolic link"],
+        );
+    }
+    for out in [".", "..", "/"] {
+        marsnet_fails(
+            &["-q", "target", "sweep", "--out", out, "--force"],
+            tmp.path(),
+            2,
+            &["must end in a folder name"],
+        );
+    }
+    marsnet_fails(
+        &["-q", "target", "sweep", "--out", "/proc/marsnet-run"],
+        tmp.path(),
+        2,
+        &["cannot write an output folder"],
+    );
+    let long = "x".repeat(250);
+    marsnet_ok(&["-q", "target", "sweep", "--out", &long], tmp.path());
+    assert!(
+        tmp.path()
+            .join("real")
+            .read_dir()
+            .expect("read")
+            .next()
+            .is_none()
+    );
+}
+
+#[test]
+fn cli_the_default_output_folder_is_replaced_on_a_re_run() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    for _ in 0..2 {
+        marsnet_ok(&["-q", "target", "sweep"], tmp.path());
+    }
+    let dir = tmp.path().join("marsnet-out/target-sweep");
+    assert!(dir.join("table1.csv").is_file() && dir.join(".marsnet-output").is_file());
+    // A folder marsnet did not write is not replaced, even at the default place.
+    std::fs::remove_dir_all(&dir).expect("rm");
+    std::fs::create_dir(&dir).expect("mkdir");
+    write(&dir, "notes.txt", "mine");
+    marsnet_fails(
+        &["-q", "target", "sweep"],
+        tmp.path(),
+        2,
+        &["was not written by marsnet"],
+    );
+    assert!(dir.join("notes.txt").is_file());
+}
+
+#[test]
+fn cli_a_closed_or_full_stdout_still_commits_the_run() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    // Closed pipe: the reader is gone before the report is printed.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_marsnet"))
+        .args(["-q", "target", "sweep", "--out", "piped"])
+        .current_dir(tmp.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("wait");
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(tmp.path().join("piped/summary.json").is_file());
+    // Full device: the report cannot be written; the results are committed, and the exit says so.
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .expect("/dev/full");
+    let out = Command::new(env!("CARGO_BIN_EXE_marsnet"))
+        .args(["-q", "target", "sweep", "--out", "full"])
+        .current_dir(tmp.path())
+        .stdout(full)
+        .output()
+        .expect("run");
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("writing the report to stdout"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(tmp.path().join("full/summary.json").is_file());
+}
+
+#[test]
+fn cli_quiet_and_verbose_together_are_refused() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = marsnet(&["-q", "-v", "target", "sweep", "--out", "x"], tmp.path());
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("cannot be used with"));
+    assert!(!tmp.path().join("x").exists());
+}
