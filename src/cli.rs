@@ -9,8 +9,8 @@ use marsnet_scenario::Override;
 #[derive(Debug, Parser)]
 #[command(name = "marsnet", version, about, long_about = None, propagate_version = true)]
 pub struct Cli {
-    /// Worker threads (default: all cores).
-    #[arg(long, global = true, value_name = "N")]
+    /// Worker threads, 1 to 1024 (default: all cores).
+    #[arg(long, global = true, value_name = "N", value_parser = parse_threads)]
     pub threads: Option<usize>,
     /// No progress bars or notes on stderr.
     #[arg(long, short, global = true)]
@@ -187,6 +187,17 @@ pub struct RunArgs {
     /// are never replaced.
     #[arg(long)]
     pub force: bool,
+}
+
+/// The most worker threads a run starts (a bound that keeps start-up instant; far above the
+/// cores of any machine the trials could use).
+pub const MAX_THREADS: usize = 1024;
+
+fn parse_threads(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(n) if (1..=MAX_THREADS).contains(&n) => Ok(n),
+        _ => Err(format!("must be a whole number in 1..={MAX_THREADS}")),
+    }
 }
 
 fn parse_override(s: &str) -> Result<Override, String> {

@@ -33,11 +33,6 @@ fn main() {
 
 fn run(cli: &Cli, ui: &ui::Ui) -> Result<(), Failure> {
     if let Some(n) = cli.threads {
-        if n == 0 {
-            return Err(Failure::Input(anyhow::anyhow!(
-                "--threads must be at least 1"
-            )));
-        }
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build_global()

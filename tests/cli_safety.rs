@@ -203,3 +203,128 @@ fn cli_quiet_and_verbose_together_are_refused() {
     assert!(text(&out.stderr).contains("cannot be used with"));
     assert!(!tmp.path().join("x").exists());
 }
+
+#[test]
+fn cli_set_values_are_one_toml_value_and_numbers_stay_numbers() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let base = ["-q", "target", "mc", "--trials", "4", "--out", "x"];
+    for (set, needle) in [
+        ("mc.trials=4\nprobe.beta_kg_m2=99", "a value is one line"),
+        ("probe.beta_kg_m2=12#x", "starts a TOML comment"),
+        ("probe.beta_kg_m2=1e400", "finite floats"),
+        ("mc.seed=9223372036854775808", "within ±9223372036854775807"),
+    ] {
+        marsnet_fails(
+            &[&base[..], &["--set", set]].concat(),
+            tmp.path(),
+            2,
+            &[needle],
+        );
+    }
+    marsnet_fails(
+        &[&base[..], &["--seed", "9223372036854775808"]].concat(),
+        tmp.path(),
+        2,
+        &["--seed 9223372036854775808: at most 9223372036854775807"],
+    );
+    for threads in ["0", "1000000"] {
+        marsnet_fails(
+            &["-q", "--threads", threads, "target", "sweep", "--out", "t"],
+            tmp.path(),
+            2,
+            &["must be a whole number in 1..=1024"],
+        );
+    }
+}
+
+/// Rewrite a shard's records with `edit` and forge its manifest's hash to match, so only the
+/// record checks and the spot re-computation can catch the edit.
+fn forge(shard: &Path, edit: impl FnOnce(&mut Vec<(u64, serde_json::Value)>)) {
+    use sha2::Digest;
+    let file = shard.join("records.msgpack");
+    let mut recs: Vec<(u64, serde_json::Value)> =
+        rmp_serde::from_slice(&std::fs::read(&file).expect("read")).expect("decode");
+    edit(&mut recs);
+    let bytes = rmp_serde::to_vec(&recs).expect("encode");
+    std::fs::write(&file, &bytes).expect("write");
+    let hash: String = sha2::Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    let manifest = shard.join("shard.json");
+    let mut m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&manifest).expect("read")).expect("json");
+    m["records_sha256"] = hash.into();
+    std::fs::write(&manifest, m.to_string()).expect("write");
+}
+
+/// Copy the shard folders `names` of `from` into a fresh folder.
+fn copy_shards(from: &Path, names: &[String]) -> tempfile::TempDir {
+    let to = tempfile::tempdir().expect("tempdir");
+    for n in names {
+        std::fs::create_dir(to.path().join(n)).expect("mkdir");
+        for e in std::fs::read_dir(from.join(n)).expect("read") {
+            let e = e.expect("entry");
+            if e.file_type().expect("type").is_file() {
+                std::fs::copy(e.path(), to.path().join(n).join(e.file_name())).expect("copy");
+            }
+        }
+    }
+    to
+}
+
+#[test]
+fn cli_merge_checks_the_records_even_when_their_hashes_are_forged() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let base = ["-q", "target", "mc", "--trials", "6"];
+    let names = common::shards(&base, 3, tmp.path());
+    let merge_fails = |dir: &Path, needles: &[&str]| {
+        let mut args = vec!["-q", "merge"];
+        args.extend(names.iter().map(String::as_str));
+        args.extend(["--out", "merged"]);
+        marsnet_fails(&args, dir, 2, needles);
+    };
+    // A negative center error (field 2 of a target trial record) is refused by its range.
+    let a = copy_shards(tmp.path(), &names);
+    forge(&a.path().join("s1"), |r| r[0].1[2] = (-3.0).into());
+    merge_fails(
+        a.path(),
+        &[
+            "records.msgpack, trial 0",
+            "center_error_km = -3: must be finite and in [0, 10700]",
+        ],
+    );
+    // A plausible but changed value is caught by computing the trial again.
+    let b = copy_shards(tmp.path(), &names);
+    forge(&b.path().join("s2"), |r| {
+        let last = r.len() - 1;
+        r[last].1[2] = 1.0.into();
+    });
+    merge_fails(
+        b.path(),
+        &["trial 4 differs from the same trial computed again"],
+    );
+    // The untouched shards merge.
+    common::merge(true, &names, "merged", tmp.path());
+}
+
+#[test]
+fn cli_link_merge_refuses_an_impossible_elevation() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let base = ["-q", "link", "mc", "--cases", "4"];
+    let names = common::shards(&base, 2, tmp.path());
+    // Field 5 of a link case record: the minimum elevations over TD + 1 min, per asset.
+    forge(&tmp.path().join("s2"), |r| r[0].1[5][0] = 1e30.into());
+    let mut args = vec!["-q", "merge"];
+    args.extend(names.iter().map(String::as_str));
+    args.extend(["--out", "merged"]);
+    marsnet_fails(
+        &args,
+        tmp.path(),
+        2,
+        &[
+            "trial 1",
+            "min_elevation_1min_deg[0] = 1e30: must be finite and in [-90, 90]",
+        ],
+    );
+}

@@ -3,8 +3,11 @@
 //! Verified, not trusted: every shard's manifest must name this study, this marsnet version,
 //! the same scenario hash, seed, shard count and trial count; the shards must be exactly
 //! 1..N; each shard's config.toml and record file must hash to what its manifest says; each
-//! shard must hold exactly its trials (`t mod N = K − 1`). Then the design is recomputed from
-//! the shards' config.toml and the same `results` and `write` as an unsharded run are called.
+//! shard must hold exactly its trials (`t mod N = K − 1`); every record must pass the study's
+//! [`Study::check_record`] (finite, physical values). Then the design is recomputed from the
+//! shards' config.toml, the first, middle and last trial of every shard are computed again and
+//! compared bit for bit with their records (a forged hash does not hide an edited record),
+//! and the same `results` and `write` as an unsharded run are called.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -92,11 +95,12 @@ fn check_run(command: &str, shards: &[(PathBuf, ShardManifest)]) -> Result<(), E
     Ok(())
 }
 
-/// The records of one shard, verified against its manifest.
-fn shard_records<R: serde::de::DeserializeOwned>(
+/// The records of one shard, verified against its manifest and checked by the study.
+fn shard_records<S: Study>(
+    study: &S,
     dir: &Path,
     m: &ShardManifest,
-) -> Result<Vec<(u64, R)>, EngineError> {
+) -> Result<Vec<(u64, S::Record)>, EngineError> {
     let bad = |message: String| EngineError::Shard {
         dir: dir.to_path_buf(),
         message,
@@ -114,7 +118,7 @@ fn shard_records<R: serde::de::DeserializeOwned>(
             m.records_file
         )));
     }
-    let recs: Vec<(u64, R)> = records::decode(&bytes)
+    let recs: Vec<(u64, S::Record)> = records::decode(&bytes)
         .map_err(|e| bad(format!("{} cannot be read: {e}", m.records_file)))?;
     let expected = m.shard.trials(m.total_trials);
     if recs.len() as u64 != m.records
@@ -129,7 +133,53 @@ fn shard_records<R: serde::de::DeserializeOwned>(
             m.total_trials
         )));
     }
+    for (i, r) in &recs {
+        study
+            .check_record(r)
+            .map_err(|e| bad(format!("{}, trial {i}: {e}", m.records_file)))?;
+    }
     Ok(recs)
+}
+
+/// The trials of a shard that `merge` computes again and compares bit for bit with the
+/// shard's records: its first, middle and last (a trial is a pure function of the design, the
+/// seed and its index, so a record that differs was not written by this run).
+fn spot_trials(expected: &[u64]) -> Vec<u64> {
+    let mut picks: Vec<u64> = [0, expected.len() / 2, expected.len().saturating_sub(1)]
+        .iter()
+        .filter_map(|&k| expected.get(k).copied())
+        .collect();
+    picks.dedup();
+    picks
+}
+
+/// Compute the spot trials of every shard again and compare them with the records.
+fn spot_check<S: Study>(
+    study: &S,
+    run: Run<'_, S>,
+    seed: u64,
+    shards: &[(PathBuf, ShardManifest)],
+    all: &[(u64, S::Record)],
+) -> Result<(), EngineError> {
+    let encode = |r: &S::Record| rmp_serde::to_vec(r).ok();
+    for (dir, m) in shards {
+        for i in spot_trials(&m.shard.trials(m.total_trials)) {
+            let again = study.trial(run, seed, i).map_err(study_error(&S::INFO))?;
+            // `all` holds trials 0..total in order (checked above), so trial i is at i.
+            let stored = usize::try_from(i).ok().and_then(|k| all.get(k));
+            if stored.is_none_or(|(_, r)| encode(r).is_none() || encode(r) != encode(&again)) {
+                return Err(EngineError::Shard {
+                    dir: dir.clone(),
+                    message: format!(
+                        "{}: trial {i} differs from the same trial computed again \
+                         (edited, or written by another build); re-run the shard",
+                        m.records_file
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 fn same_path(a: &Path, b: &Path) -> bool {
@@ -167,7 +217,7 @@ pub fn merge<S: Study>(
     }
     let mut all: Vec<(u64, S::Record)> = Vec::new();
     for (dir, m) in &shards {
-        all.extend(shard_records::<S::Record>(dir, m)?);
+        all.extend(shard_records(study, dir, m)?);
     }
     all.sort_by_key(|(i, _)| *i);
     let (first_dir, first) = &shards[0];
@@ -206,6 +256,7 @@ pub fn merge<S: Study>(
         scenario: sc,
         design: &design,
     };
+    spot_check(study, run, first.seed, &shards, &all)?;
     let records: Vec<S::Record> = all.into_iter().map(|(_, r)| r).collect();
     let results = study.results(run, &records).map_err(err)?;
     ui.note(format!(

@@ -33,6 +33,17 @@ fn overrides(info: &StudyInfo, req: &RunRequest) -> Result<Vec<Override>, Engine
         Some(keys) => {
             for (value, key) in [(req.trials, keys.count_key), (req.seed, keys.seed_key)] {
                 if let Some(v) = value {
+                    if i64::try_from(v).is_err() {
+                        let flag = if key == keys.seed_key {
+                            "seed"
+                        } else {
+                            info.label()
+                        };
+                        return Err(EngineError::Usage(format!(
+                            "--{flag} {v}: at most {} (scenario integers are TOML's 64-bit signed integers)",
+                            i64::MAX
+                        )));
+                    }
                     all.push(
                         format!("{key}={v}")
                             .parse()

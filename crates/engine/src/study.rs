@@ -215,6 +215,17 @@ pub trait Study: Sync {
         ))
     }
 
+    /// Check a record read back from a shard (`merge`): its values finite and physical where
+    /// the analysis requires it. The message names the field and what is allowed; the engine
+    /// adds the file and trial. Default: every record is accepted.
+    ///
+    /// # Errors
+    /// What is wrong with the record.
+    fn check_record(&self, record: &Self::Record) -> Result<(), String> {
+        let _ = record;
+        Ok(())
+    }
+
     /// The results from the records, in index order (all of a run's, or one shard's).
     ///
     /// # Errors

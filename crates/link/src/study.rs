@@ -116,6 +116,10 @@ impl Study for Mc {
     }
 
     /// The case's streams come from the set-up's seed, which is the plan's (`mc.seed`).
+    fn check_record(&self, record: &CaseResult) -> Result<(), String> {
+        crate::mc::record::check(record)
+    }
+
     fn trial(&self, run: Run<'_, Self>, _: u64, index: u64) -> Result<CaseResult, StudyError> {
         run.design
             .run_case(index)

@@ -115,6 +115,13 @@ where
 {
     let mut table: Table = toml::from_str(&source.text).map_err(|e| file_error(source, &e))?;
     let mut scenario: T = toml::from_str(&source.text).map_err(|e| file_error(source, &e))?;
+    // What the file alone gets wrong: a problem not in this list comes from the overrides even
+    // where its key is not an overridden one (a cross-key check, a nested table).
+    let file_problems = if overrides.is_empty() {
+        Vec::new()
+    } else {
+        scenario.validate()
+    };
     for o in overrides {
         o.apply(&mut table).map_err(|e| ScenarioError::Override {
             arg: o.arg.clone(),
@@ -138,8 +145,19 @@ where
                         || p.key.starts_with(&format!("{k}."))
                         || p.key.starts_with(&format!("{k}["))
                 });
+                let from_overrides = !overrides.is_empty() && !file_problems.contains(p);
                 match last_override {
                     Some(o) => format!("--set {}: key `{}`: {}", o.arg, p.key, p.message),
+                    None if from_overrides => format!(
+                        "key `{}` (after {}): {}",
+                        p.key,
+                        overrides
+                            .iter()
+                            .map(|o| format!("--set {}", o.arg))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                        p.message
+                    ),
                     None => match line_of_key(&source.text, &p.key) {
                         Some(l) => format!(
                             "scenario `{}`, line {l}, key `{}`: {}",
@@ -207,11 +225,17 @@ mod tests {
     impl Validate for Sc {
         fn validate(&self) -> Vec<Invalid> {
             let mut v = Vec::new();
-            Checks::new(&mut v).check(
+            let mut c = Checks::new(&mut v);
+            c.check(
                 "probe.beta_kg_m2",
                 self.probe.beta_kg_m2,
                 Rule::positive("finite and > 0"),
             );
+            if self.probe.name == "heavy" {
+                // A cross-key check: the name decides what the ballistic coefficient may be.
+                let heavy = Rule::at_least(100.0, "at least 100 for a heavy probe");
+                c.check("probe.beta_kg_m2", self.probe.beta_kg_m2, heavy);
+            }
             v
         }
     }
@@ -285,6 +309,29 @@ mod tests {
                 .to_string();
             assert!(m.starts_with(start), "{arg}: expected `{start}…`, got: {m}");
         }
+    }
+
+    /// Issue 20 item 12: a problem that only the overrides cause is blamed on them, not on the
+    /// file's line of the key.
+    #[test]
+    fn a_cross_key_problem_caused_by_a_set_names_the_set() {
+        let o: Override = "probe.name=heavy".parse().expect("valid");
+        let file = src("[probe]\nbeta_kg_m2 = 1.0\n");
+        let m = load::<Sc>(&file, &[o]).expect_err("must fail").to_string();
+        assert!(
+            m.contains(
+                "key `probe.beta_kg_m2` (after --set probe.name=heavy): must be at least 100"
+            ),
+            "{m}"
+        );
+        assert!(!m.contains("line 2"), "{m}");
+        let file = src("[probe]\nbeta_kg_m2 = 1.0\nname = \"heavy\"\n");
+        let o: Override = "probe.name=heavy".parse().expect("valid");
+        let m = load::<Sc>(&file, &[o]).expect_err("must fail").to_string();
+        assert!(
+            m.contains("line 2"),
+            "the file's own problem keeps its line: {m}"
+        );
     }
 
     #[test]

@@ -35,6 +35,14 @@ pub enum OverrideError {
         /// The key as given.
         key: String,
     },
+    /// The value cannot be what the user meant.
+    #[error("{why}")]
+    BadValue {
+        /// The argument as given.
+        arg: String,
+        /// What is wrong.
+        why: &'static str,
+    },
     /// The override has no key path at all (an [`Override`] built by hand).
     #[error("empty key")]
     EmptyKey,
@@ -60,10 +68,30 @@ impl Override {
             return Err(OverrideError::InvalidKey { key: k.to_string() });
         }
         let v = v.trim();
+        let bad = |why: &'static str| OverrideError::BadValue {
+            arg: arg.to_string(),
+            why,
+        };
+        if v.contains(['\n', '\r']) {
+            return Err(bad("a value is one line (one --set per key)"));
+        }
         let value = match format!("v = {v}").parse::<Table>() {
-            Ok(mut t) => t
-                .remove("v")
-                .unwrap_or_else(|| Value::String(v.to_string())),
+            Ok(mut t) if t.len() == 1 => {
+                // A `#` comment would also swallow the closing bracket of `[v]`.
+                if format!("v = [{v}]").parse::<Table>().is_err() {
+                    return Err(bad(
+                        "`#` starts a TOML comment here; quote the value if `#` belongs to it",
+                    ));
+                }
+                t.remove("v").ok_or(bad("no value"))?
+            }
+            Ok(_) => return Err(bad("a value is one TOML value")),
+            Err(_) if looks_numeric(v) => {
+                return Err(bad(
+                    "not a number TOML can hold: integers within ±9223372036854775807, finite \
+                     floats (e.g. 12, -3.5, 1e-9)",
+                ));
+            }
             Err(_) => Value::String(v.to_string()),
         };
         Ok(Self {
@@ -95,6 +123,16 @@ impl Override {
     pub fn key(&self) -> String {
         self.path.join(".")
     }
+}
+
+/// Whether a value that is not TOML was meant as a number (digits, a sign, a point, an
+/// exponent only), so it is refused rather than taken as a bare string.
+fn looks_numeric(v: &str) -> bool {
+    let body = v.strip_prefix(['+', '-']).unwrap_or(v);
+    body.starts_with(|c: char| c.is_ascii_digit() || c == '.')
+        && body
+            .chars()
+            .all(|c| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-' | '_'))
 }
 
 /// The message of [`Override::new`]'s error, for `clap` value parsers and `str::parse` (the
@@ -136,6 +174,34 @@ mod tests {
             "novalue".parse::<Override>(),
             Err("`novalue` is not of the form key=value (e.g. probe.beta_kg_m2=12)".into())
         );
+    }
+
+    /// Issue 20 items 11 and 12: values that used to be cut, truncated or misread.
+    #[test]
+    fn refuses_second_lines_comments_and_numbers_out_of_range() {
+        for (arg, why) in [
+            ("mc.trials=4\nprobe.beta_kg_m2=99", "one line"),
+            ("probe.beta_kg_m2=12#x", "comment"),
+            ("probe.beta_kg_m2=[1, 2] # x", "comment"),
+            ("mc.seed=9223372036854775808", "within ±9223372036854775807"),
+            ("probe.beta_kg_m2=1e400", "finite"),
+            ("probe.beta_kg_m2=1.2.3", "not a number TOML can hold"),
+        ] {
+            let e = Override::new(arg).expect_err(arg).to_string();
+            assert!(e.contains(why), "{arg}: {e}");
+        }
+        for (arg, value) in [
+            ("name=\"a#b\"", Value::String("a#b".into())),
+            ("name=probe#1", Value::String("probe#1".into())),
+            ("mc.seed=9223372036854775807", Value::Integer(i64::MAX)),
+            ("x=-1_000", Value::Integer(-1000)),
+            (
+                "t=2018-11-26",
+                Value::Datetime("2018-11-26".parse().expect("date")),
+            ),
+        ] {
+            assert_eq!(Override::new(arg).expect(arg).value, value, "{arg}");
+        }
     }
 
     #[test]

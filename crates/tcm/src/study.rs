@@ -10,7 +10,9 @@
 //!   histograms and B-plane scatters.
 
 use marsnet_dynamics::ephemeris::TabulatedEphemeris;
-use marsnet_engine::{Context, Done, Outputs, Run, Study, StudyError, StudyInfo};
+use marsnet_engine::{
+    Context, Done, Outputs, Run, Study, StudyError, StudyInfo, all_within, within,
+};
 
 use crate::chain::Chain;
 use crate::design::{self, Scope, TcmDesign};
@@ -149,6 +151,19 @@ impl Study for Mc {
             design: d,
             chain,
             context,
+        })
+    }
+
+    /// Each TCM's ΔV within 10 km/s, its delivery within 10⁶ km and 10⁷ s of the aimpoint, its
+    /// flight-path angle deviation within ±180°.
+    fn check_record(&self, record: &SampleRecord) -> Result<(), String> {
+        record.tcms.iter().enumerate().try_for_each(|(k, t)| {
+            let name = |f: &str| format!("tcms[{k}].{f}");
+            all_within(&name("dv_m_s"), &t.dv_m_s, -1e4, 1e4)?;
+            all_within(&name("executed_m_s"), &t.executed_m_s, -1e4, 1e4)?;
+            all_within(&name("delivery_km"), &t.delivery[..2], -1e6, 1e6)?;
+            within(&name("delivery_dtca_s"), t.delivery[2], -1e7, 1e7)?;
+            within(&name("dfpa_deg"), t.dfpa_deg, -180.0, 180.0)
         })
     }
 

@@ -10,10 +10,12 @@
 
 use std::fmt::Write as _;
 
+use marsnet_engine::within;
 use marsnet_output::csv::number_cell;
 
 use super::case::CaseResult;
 use super::draws::AtmosphereDraw;
+use super::traces::NO_SIGNAL_DBM;
 
 const MAGIC: &[u8; 8] = b"MNLT0001";
 const EVENTS: [&str; 5] = [
@@ -23,6 +25,64 @@ const EVENTS: [&str; 5] = [
     "td_plus_1min",
     "td_plus_5min",
 ];
+
+/// Strongest received power a record may hold, dBm (10 MW: no relay link comes near it).
+const MAX_RX_DBM: f64 = 100.0;
+/// Latest event a record may hold, s after entry (a day; EDL takes minutes).
+const MAX_EVENT_S: f64 = 86_400.0;
+
+/// Whether a case read back from a shard is physical: event times within a day of entry,
+/// received powers in [`NO_SIGNAL_DBM`, 100] dBm, minimum elevations in [−90°, 90°] (or +∞
+/// when no surface sample exists).
+///
+/// # Errors
+/// The first value out of range, with its value and the range.
+pub fn check(case: &CaseResult) -> Result<(), String> {
+    let e = &case.events;
+    for (name, t) in [
+        ("events.parachute_s", e.parachute_s),
+        ("events.heatshield_s", e.heatshield_s),
+        ("events.legs_s", e.legs_s),
+        ("events.lander_separation_s", e.lander_separation_s),
+        ("events.touchdown_s", e.touchdown_s),
+    ] {
+        within(name, t, 0.0, MAX_EVENT_S)?;
+    }
+    for (a, series) in case.min_rx_dbm.iter().enumerate() {
+        for (i, &v) in series.iter().enumerate() {
+            within(
+                &format!("min_rx_dbm[{a}][{i}]"),
+                f64::from(v),
+                NO_SIGNAL_DBM,
+                MAX_RX_DBM,
+            )?;
+        }
+    }
+    for (a, at) in case.at_events_dbm.iter().enumerate() {
+        for (i, v) in at.iter().enumerate() {
+            if let Some(v) = v {
+                within(
+                    &format!("at_events_dbm[{a}][{i}]"),
+                    *v,
+                    NO_SIGNAL_DBM,
+                    MAX_RX_DBM,
+                )?;
+            }
+        }
+    }
+    let elevations = [
+        ("min_elevation_1min_deg", &case.min_elevation_1min_deg),
+        ("min_elevation_5min_deg", &case.min_elevation_5min_deg),
+    ];
+    for (name, values) in elevations {
+        for (a, &v) in values.iter().enumerate() {
+            if v != f64::INFINITY {
+                within(&format!("{name}[{a}]"), v, -90.0, 90.0)?;
+            }
+        }
+    }
+    Ok(())
+}
 
 /// Column-name prefix of an asset (lower-case alphanumerics).
 pub fn slug(name: &str) -> String {

@@ -5,6 +5,7 @@
 use std::fmt::Write as _;
 
 use marsnet_dynamics::sphere::LatLon;
+use marsnet_engine::{all_within, within};
 use marsnet_output::csv::number_cell;
 use serde::{Deserialize, Serialize};
 
@@ -65,7 +66,50 @@ pub struct TrialRecord {
     pub message: String,
 }
 
+/// The longest distance on Mars's surface (half a great circle of the 3396.19 km sphere,
+/// rounded up), km: the bound of every error and separation a record holds.
+const MAX_SURFACE_KM: f64 = 10_700.0;
+
 impl TrialRecord {
+    /// Whether the record's values are physical (a record read back from a shard): errors and
+    /// separations on Mars's surface for a landed trial, latitudes and longitudes in range,
+    /// dispersion factors and offsets finite and bounded.
+    ///
+    /// # Errors
+    /// The first field out of range, with its value and the range.
+    pub fn check(&self) -> Result<(), String> {
+        if self.status == TrialStatus::Ok {
+            within("center_error_km", self.center_error_km, 0.0, MAX_SURFACE_KM)?;
+            within("shape_error_km", self.shape_error_km, 0.0, MAX_SURFACE_KM)?;
+            within(
+                "min_separation_km",
+                self.min_separation_km,
+                0.0,
+                MAX_SURFACE_KM,
+            )?;
+            within(
+                "max_separation_km",
+                self.max_separation_km,
+                0.0,
+                MAX_SURFACE_KM,
+            )?;
+            within(
+                "avg_separation_km",
+                self.avg_separation_km,
+                0.0,
+                MAX_SURFACE_KM,
+            )?;
+            for (i, [lat, lon]) in self.sites_deg.iter().enumerate() {
+                within(&format!("sites_deg[{i}].lat"), *lat, -90.0, 90.0)?;
+                within(&format!("sites_deg[{i}].lon"), *lon, -360.0, 360.0)?;
+            }
+        }
+        within("dfpa_deg", self.dfpa_deg, -90.0, 90.0)?;
+        within("dspeed_m_s", self.dspeed_m_s, -1e4, 1e4)?;
+        all_within("beta_factor", &self.beta_factor, 0.0, 100.0)?;
+        all_within("vj_factor", &self.vj_factor, 0.0, 100.0)
+    }
+
     /// A record for trial `trial` with its inputs.
     pub fn new(trial: u64, draws: &Draws) -> Self {
         Self {

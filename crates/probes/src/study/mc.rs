@@ -139,6 +139,10 @@ impl Study for Mc {
         Ok(d)
     }
 
+    fn check_record(&self, record: &TrialRecord) -> Result<(), String> {
+        record.check()
+    }
+
     fn trial(&self, run: Run<'_, Self>, seed: u64, index: u64) -> Result<TrialRecord, StudyError> {
         let d = run.design;
         Ok(trial_record(
