@@ -328,3 +328,57 @@ fn cli_link_merge_refuses_an_impossible_elevation() {
         ],
     );
 }
+
+/// Issue 20 item 6: every path key is relative to the scenario file's folder (not the working
+/// directory), checked and loaded from the same place, and written absolute into config.toml,
+/// so the run's config.toml reproduces it from anywhere.
+#[test]
+fn cli_paths_are_relative_to_the_scenario_and_written_absolute() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let study = tmp.path().join("study");
+    std::fs::create_dir(&study).expect("mkdir");
+    let elsewhere = tempfile::tempdir().expect("tempdir");
+    let scenario = study.join("s.toml");
+    let scenario = scenario.to_str().expect("utf8");
+    // tcm: the SPK kernel is looked for beside the scenario (named absolute in the error).
+    write(&study, "s.toml", "[ephemeris]\nspk_file = \"de421.bsp\"\n");
+    let expected = study.join("de421.bsp");
+    marsnet_fails(
+        &["-q", "tcm", "design", "--config", scenario, "--out", "t"],
+        elsewhere.path(),
+        2,
+        &[
+            "ephemeris.spk_file",
+            &format!("`{}` is not a file", expected.display()),
+        ],
+    );
+    // link: an antenna pattern beside the scenario is checked and loaded from there.
+    let pattern =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/antennas/wpa_insight_standin.csv");
+    std::fs::copy(&pattern, study.join("wpa.csv")).expect("copy");
+    write(
+        &study,
+        "s.toml",
+        "[transmitter]\nwpa_pattern = \"wpa.csv\"\n",
+    );
+    marsnet_ok(
+        &["-q", "link", "design", "--config", scenario, "--out", "l"],
+        elsewhere.path(),
+    );
+    let config = elsewhere.path().join("l/config.toml");
+    let text = std::fs::read_to_string(&config).expect("config");
+    let abs = study.join("wpa.csv");
+    assert!(text.contains(&format!("{}", abs.display())), "{text}");
+    // The written config.toml runs from a third folder and gives the same results.
+    let third = tempfile::tempdir().expect("tempdir");
+    let config = config.to_str().expect("utf8");
+    marsnet_ok(
+        &["-q", "link", "design", "--config", config, "--out", "l2"],
+        third.path(),
+    );
+    let results = |d: &Path| common::summary(d)["results"].clone();
+    assert_eq!(
+        results(&elsewhere.path().join("l")),
+        results(&third.path().join("l2"))
+    );
+}

@@ -79,9 +79,9 @@ pub struct Loaded<T> {
     /// The source's name.
     pub name: String,
     /// Directory that relative paths inside the scenario were resolved against (see
-    /// [`Validate::resolve_paths`]): the scenario file's directory for `--config`, `None` (the
-    /// working directory) for embedded scenarios.
-    pub base_dir: Option<PathBuf>,
+    /// [`Validate::resolve_paths`]): the scenario file's directory for `--config`, the working
+    /// directory for embedded scenarios (absolute).
+    pub base_dir: PathBuf,
 }
 
 /// The non-negative integer at the dotted `key` (`mc.trials`) of a scenario as it serialises;
@@ -134,6 +134,19 @@ where
                 message: e.message().trim().to_string(),
             })?;
     }
+    // One rule for every path key, before validation (which checks that files exist): a
+    // relative path is relative to the scenario file's folder, or to the working directory for
+    // an embedded scenario; it is written absolute into the resolved config.toml.
+    let base_dir = match &source.origin {
+        Origin::File(p) => p.parent().map(Path::to_path_buf).unwrap_or_default(),
+        Origin::Embedded(_) => PathBuf::new(),
+    };
+    let base_dir = if base_dir.as_os_str().is_empty() {
+        std::env::current_dir().unwrap_or(base_dir)
+    } else {
+        std::path::absolute(&base_dir).unwrap_or(base_dir)
+    };
+    scenario.resolve_paths(&base_dir);
     let problems = scenario.validate();
     if !problems.is_empty() {
         let lines = problems
@@ -176,16 +189,6 @@ where
             })
             .collect();
         return Err(ScenarioError::Invalid(lines));
-    }
-    let base_dir = match &source.origin {
-        Origin::File(p) => {
-            let parent = p.parent().map(Path::to_path_buf).unwrap_or_default();
-            Some(std::path::absolute(&parent).unwrap_or(parent))
-        }
-        Origin::Embedded(_) => None,
-    };
-    if let Some(base) = &base_dir {
-        scenario.resolve_paths(base);
     }
     let resolved_toml =
         toml::to_string(&scenario).map_err(|e| ScenarioError::Serialize(e.to_string()))?;
