@@ -14,10 +14,44 @@
 //! outside (Gauss–Legendre after ψ = ψ₀ + α sin θ, which removes the square-root endpoints).
 //! Deterministic, accurate for Gaussians much smaller or much larger than the disc, no
 //! sampling: a quadrature, as the TCM analysis requires for impact probabilities.
+//!
+//! # Thin and singular covariances
+//!
+//! Σ may be singular: the sample covariance of two points is rank 1, of identical points zero.
+//! Σ is accepted when it is positive semi-definite within rounding (the check and the
+//! principal axes of [`CovarianceEllipse::from_covariance`]: minor eigenvalue
+//! λ₂ ≥ −1e-12 (σx² + σy²), clamped at 0). With σ₁ ≥ σ₂ the semi-axes and u, v the major and
+//! minor unit axes:
+//!
+//! * σ₁ = 0, a point mass at m: P = 1 if |m − c| < R, else 0.
+//! * σ₂ ≤ 0.1 σ₁ ([`THIN_RATIO`]) or Σ singular, a thin Gaussian: the ray integral above
+//!   needs ever more nodes as σ₂/σ₁ → 0 (its integrand is a spike of width ~σ₂/σ₁ in ψ; with
+//!   the rules above it loses digits below σ₂/σ₁ ≈ 0.03 for a mean outside the disc and
+//!   ≈ 0.003 inside, and L⁻¹ does not exist at σ₂ = 0). The disc is integrated across the
+//!   minor axis instead. With x = m + a u + b v and d_c = s_u u + s_v v, the line at minor
+//!   offset b meets the disc for |a − s_u| ≤ h(b) = √(R² − (b − s_v)²), where the major-axis
+//!   variable has the exact mass Φ((s_u + h)/σ₁) − Φ((s_u − h)/σ₁), so
+//!
+//!   P = ∫ φ(β) [Φ((s_u + h(σ₂β))/σ₁) − Φ((s_u − h(σ₂β))/σ₁)] dβ
+//!
+//!   over the β with |σ₂β − s_v| < R and |β| ≤ 10 (the mass beyond is 1.5e-23), by 256-point
+//!   Gauss–Legendre. At σ₂ = 0 (rank 1) P is the bracket at β = 0: the mass of a 1-D Gaussian
+//!   on the chord. Accuracy: that of [`normal_cdf`], ~1e-7 relative.
 
 use nalgebra::{Matrix2, Vector2};
 
+use crate::ellipse::CovarianceEllipse;
 use crate::error::StatsError;
+use crate::normal::normal_cdf;
+
+/// Minor/major semi-axis ratio σ₂/σ₁ at and below which a Gaussian is integrated as thin
+/// (across its minor axis); above it, by the ray integral. Both agree to the accuracy of
+/// [`normal_cdf`] (~1e-7 relative) at this ratio, where the ray integral still has all its
+/// digits (the module docs say where it loses them).
+pub const THIN_RATIO: f64 = 0.1;
+
+/// Half width, in minor-axis σ, of the band a thin Gaussian is integrated over.
+const THIN_BAND_SIGMAS: f64 = 10.0;
 
 /// Gauss–Legendre nodes and weights on [−1, 1].
 pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
@@ -64,7 +98,13 @@ fn legendre_256() -> &'static (Vec<f64>, Vec<f64>) {
     RULE.get_or_init(|| gauss_legendre(256))
 }
 
-/// Probability that x ~ N(mean, cov) lies within `radius` of `center`.
+/// Probability that x ~ N(mean, cov) lies within `radius` of `center`; `cov` may be singular
+/// (see [Thin and singular covariances](self#thin-and-singular-covariances)).
+///
+/// # Errors
+/// [`StatsError::NonFinite`] for a non-finite input or a negative radius;
+/// [`StatsError::NotPositiveSemiDefinite`] with the minor eigenvalue of `cov` if it is below
+/// −1e-12 · trace.
 pub fn gaussian_disc_probability(
     mean: &Vector2<f64>,
     cov: &Matrix2<f64>,
@@ -83,15 +123,25 @@ pub fn gaussian_disc_probability(
             value: radius,
         });
     }
+    let axes = CovarianceEllipse::from_covariance(cov[(0, 0)], cov[(1, 0)], cov[(1, 1)])?;
+    if radius == 0.0 {
+        return Ok(0.0);
+    }
+    let offset = center - mean;
     let det = cov.determinant();
-    let l = cov
-        .cholesky()
-        .filter(|_| det > 0.0 && cov[(0, 0)] > 0.0)
-        .ok_or(StatsError::NotPositiveSemiDefinite {
-            min_eigenvalue: det,
-            tolerance: 0.0,
-        })?
-        .l();
+    Ok(
+        match cov.cholesky().filter(|_| det > 0.0 && cov[(0, 0)] > 0.0) {
+            Some(chol) if axes.semi_minor > THIN_RATIO * axes.semi_major => {
+                ray_disc_probability(&chol.l(), &offset, radius)
+            }
+            _ => thin_disc_probability(&axes, &offset, radius),
+        },
+    )
+}
+
+/// The ray integral of the [module docs](self) for a Gaussian that is not thin: `l` the
+/// Cholesky factor of Σ, disc centre at `dc` from the mean, `radius > 0`.
+fn ray_disc_probability(l: &Matrix2<f64>, dc: &Vector2<f64>, radius: f64) -> f64 {
     let linv = Matrix2::new(
         1.0 / l[(0, 0)],
         0.0,
@@ -99,10 +149,6 @@ pub fn gaussian_disc_probability(
         1.0 / l[(1, 1)],
     );
     let det_linv = 1.0 / (l[(0, 0)] * l[(1, 1)]);
-    if radius == 0.0 {
-        return Ok(0.0);
-    }
-    let dc = center - mean;
     let d = dc.norm();
     let r2 = radius * radius;
     let f = |psi: f64| -> f64 {
@@ -139,7 +185,61 @@ pub fn gaussian_disc_probability(
             })
             .sum::<f64>()
     };
-    Ok((total / std::f64::consts::TAU).clamp(0.0, 1.0))
+    (total / std::f64::consts::TAU).clamp(0.0, 1.0)
+}
+
+/// P for a thin or singular Gaussian with principal `axes`, disc centre at `offset` from the
+/// mean, `radius > 0`: the integral across the minor axis of the [module
+/// docs](self#thin-and-singular-covariances).
+fn thin_disc_probability(axes: &CovarianceEllipse, offset: &Vector2<f64>, radius: f64) -> f64 {
+    let (s1, s2) = (axes.semi_major, axes.semi_minor);
+    if s1 == 0.0 {
+        return f64::from(u8::from(offset.norm() < radius));
+    }
+    let (sin, cos) = axes.orientation_rad.sin_cos();
+    let s_u = offset.x * cos + offset.y * sin;
+    let s_v = offset.y * cos - offset.x * sin;
+    // Mass along the major axis of the chord at minor offset b (0 off the disc).
+    let chord = |b: f64| {
+        let (near, far) = (radius - (b - s_v), radius + (b - s_v));
+        if near <= 0.0 || far <= 0.0 {
+            return 0.0;
+        }
+        segment_mass(
+            (s_u - (near * far).sqrt()) / s1,
+            (s_u + (near * far).sqrt()) / s1,
+        )
+    };
+    if s2 == 0.0 {
+        return chord(0.0);
+    }
+    let lo = ((s_v - radius) / s2).max(-THIN_BAND_SIGMAS);
+    let hi = ((s_v + radius) / s2).min(THIN_BAND_SIGMAS);
+    if lo >= hi {
+        return 0.0;
+    }
+    let (mid, half) = (0.5 * (hi + lo), 0.5 * (hi - lo));
+    let (nodes, weights) = legendre_256();
+    let density = |beta: f64| (-0.5 * beta * beta).exp() / (std::f64::consts::TAU).sqrt();
+    let total: f64 = nodes
+        .iter()
+        .zip(weights)
+        .map(|(x, w)| {
+            let beta = mid + half * x;
+            w * density(beta) * chord(s2 * beta)
+        })
+        .sum();
+    (total * half).clamp(0.0, 1.0)
+}
+
+/// Φ(hi) − Φ(lo) for lo ≤ hi, from the nearer tail so that a mass far out in the upper tail
+/// keeps its digits.
+fn segment_mass(lo: f64, hi: f64) -> f64 {
+    if lo > 0.0 {
+        normal_cdf(-lo) - normal_cdf(-hi)
+    } else {
+        normal_cdf(hi) - normal_cdf(lo)
+    }
 }
 
 #[cfg(test)]
@@ -265,6 +365,177 @@ mod tests {
         }
         let grid = norm * sum * h * h;
         assert!((p / grid - 1.0).abs() < 1e-3, "expected {grid} got {p}");
-        assert!(gaussian_disc_probability(&mean, &Matrix2::zeros(), &Vector2::zeros(), r).is_err());
+        // A zero covariance is a point mass at the mean, far outside the disc here.
+        let point = gaussian_disc_probability(&mean, &Matrix2::zeros(), &Vector2::zeros(), r);
+        assert_eq!(point, Ok(0.0));
+    }
+
+    /// The covariance with semi-axes `s1 ≥ s2` and the major axis at `angle` from +x.
+    fn rotated(s1: f64, s2: f64, angle: f64) -> Matrix2<f64> {
+        let (sin, cos) = angle.sin_cos();
+        let rot = Matrix2::new(cos, -sin, sin, cos);
+        let c = rot * Matrix2::new(s1 * s1, 0.0, 0.0, s2 * s2) * rot.transpose();
+        (c + c.transpose()) * 0.5
+    }
+
+    /// The absolute accuracy of [`principal_grid`] where a mass is tiny: the rounding of its
+    /// sums.
+    const GRID_FLOOR: f64 = 1e-12;
+
+    /// Truth for a thin Gaussian: a midpoint sum over ±8σ on both principal axes
+    /// (x = mean + a u + b v; 20000 cells along the major axis, where the circle cuts the
+    /// Gaussian, 400 along the minor), independent of the quadrature.
+    fn principal_grid(mean: Vector2<f64>, s1: f64, s2: f64, angle: f64, r: f64) -> f64 {
+        let (sin, cos) = angle.sin_cos();
+        let (u, v) = (Vector2::new(cos, sin), Vector2::new(-sin, cos));
+        let (na, nb) = (20_000, 400);
+        let (ha, hb) = (16.0 / na as f64, 16.0 / nb as f64);
+        let phi = |z: f64| (-0.5 * z * z).exp() / std::f64::consts::TAU.sqrt();
+        let mid = |i: usize, h: f64| -8.0 + (i as f64 + 0.5) * h;
+        (0..nb)
+            .map(|j| {
+                let zb = mid(j, hb);
+                let row: f64 = (0..na)
+                    .map(|i| mid(i, ha))
+                    .filter(|&za| (mean + u * (s1 * za) + v * (s2 * zb)).norm() <= r)
+                    .map(phi)
+                    .sum();
+                row * phi(zb)
+            })
+            .sum::<f64>()
+            * ha
+            * hb
+    }
+
+    /// Truth: [`principal_grid`]. Thin Gaussians (σ₂/σ₁ = 1e-2, 1e-4), where the ray integral
+    /// no longer converges: a narrow one just inside the edge of a 7452 km circle, the same
+    /// just outside it, and one longer than the circle through it. The smaller of the masses
+    /// inside and outside is compared, within `tol` relative (the grid's own error) or
+    /// [`GRID_FLOOR`].
+    #[test]
+    fn thin_gaussians_against_a_principal_axis_grid() {
+        let r = 7452.0;
+        let edge = Vector2::new(-6807.5, -2654.8).normalize();
+        for (label, s1, mean, tol) in [
+            ("narrow 145 km inside", 37.0, edge * (r - 145.0), 5e-3),
+            ("narrow 30 km outside", 37.0, edge * (r + 30.0), 2e-3),
+            (
+                "long, through the circle",
+                20_000.0,
+                Vector2::new(3000.0, -1000.0),
+                2e-3,
+            ),
+        ] {
+            for ratio in [1e-2, 1e-4] {
+                for angle in [0.0, 0.4, 1.2, 2.0] {
+                    let cov = rotated(s1, s1 * ratio, angle);
+                    let p =
+                        gaussian_disc_probability(&mean, &cov, &Vector2::zeros(), r).expect("p");
+                    let g = principal_grid(mean, s1, s1 * ratio, angle, r);
+                    let (got, want) = if g > 0.5 { (1.0 - p, 1.0 - g) } else { (p, g) };
+                    println!(
+                        "{label}, ratio {ratio:e}, angle {angle}: expected {want:.6e}, got {got:.6e}"
+                    );
+                    assert!(
+                        (got - want).abs() <= tol * want + GRID_FLOOR,
+                        "{got} vs {want}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Truth: a rank-1 Gaussian is a 1-D Gaussian on the line through the mean along its axis;
+    /// its mass on the chord by a midpoint sum along the line. The rank-1 covariance is the
+    /// sample covariance of two points (what `tcm mc --samples 2` forms, rounding included);
+    /// before the fix it failed with "most negative eigenvalue 0e0 < -0e0". Thin Gaussians
+    /// converge to it as σ₂ → 0.
+    #[test]
+    fn rank_one_sample_covariance_of_two_points_is_the_chord_mass() {
+        let r = 7452.0;
+        let (x1, x2) = (
+            Vector2::new(-6950.3, -2101.7),
+            Vector2::new(-6710.9, -2399.2),
+        );
+        let mean = (x1 + x2) / 2.0;
+        let cov = [x1, x2].iter().fold(Matrix2::zeros(), |c, x| {
+            c + (x - mean) * (x - mean).transpose()
+        });
+        let p = gaussian_disc_probability(&mean, &cov, &Vector2::zeros(), r).expect("rank 1");
+        let (axis, sigma) = ((x2 - x1).normalize(), cov.trace().sqrt());
+        let n = 1_000_000;
+        let h = 16.0 / n as f64;
+        let line: f64 = (0..n)
+            .map(|i| -8.0 + (i as f64 + 0.5) * h)
+            .filter(|t| (mean + axis * (sigma * t)).norm() <= r)
+            .map(|t| (-0.5 * t * t).exp() / std::f64::consts::TAU.sqrt() * h)
+            .sum();
+        println!("rank 1: expected {line:.9}, got {p:.9}");
+        assert!((p - line).abs() < 1e-6, "{p} vs {line}");
+        let angle = axis.y.atan2(axis.x);
+        for ratio in [1e-3, 1e-6, 1e-9] {
+            let thin = gaussian_disc_probability(
+                &mean,
+                &rotated(sigma, sigma * ratio, angle),
+                &Vector2::zeros(),
+                r,
+            )
+            .expect("thin");
+            println!("ratio {ratio:e}: {thin:.9} (rank 1: {p:.9})");
+            assert!((thin - p).abs() < ratio, "{thin} vs {p}");
+        }
+    }
+
+    /// The two integrals meet at [`THIN_RATIO`]: just above it (ray integral) and just below it
+    /// (integral across the minor axis) P agrees to the accuracy of Φ, mean inside and outside.
+    #[test]
+    fn ray_and_thin_integrals_agree_at_the_switch() {
+        let r = 7452.0;
+        for mean in [
+            Vector2::new(3000.0, -1000.0),
+            Vector2::new(-6900.0, -2900.0),
+        ] {
+            for angle in [0.0, 0.7, 2.5] {
+                let p = |ratio: f64| {
+                    gaussian_disc_probability(
+                        &mean,
+                        &rotated(900.0, 900.0 * ratio, angle),
+                        &Vector2::zeros(),
+                        r,
+                    )
+                    .expect("p")
+                };
+                let (ray, thin) = (p(THIN_RATIO * (1.0 + 1e-12)), p(THIN_RATIO));
+                let small = ray.min(1.0 - ray);
+                println!("mean {mean:?}, angle {angle}: ray {ray:.12e}, thin {thin:.12e}");
+                assert!((ray - thin).abs() < 5e-7 * small, "{ray} vs {thin}");
+            }
+        }
+    }
+
+    /// A point mass (zero covariance) is inside or outside; an indefinite covariance is refused
+    /// naming its negative eigenvalue and the tolerance 1e-12 · trace.
+    #[test]
+    fn point_mass_and_indefinite_covariance() {
+        let zero = Matrix2::zeros();
+        let at = |x: f64| {
+            gaussian_disc_probability(&Vector2::new(x, 0.0), &zero, &Vector2::zeros(), 1.0)
+        };
+        assert_eq!((at(0.5), at(1.5)), (Ok(1.0), Ok(0.0)));
+        let e = gaussian_disc_probability(
+            &Vector2::zeros(),
+            &Matrix2::new(1.0, 2.0, 2.0, 1.0),
+            &Vector2::zeros(),
+            1.0,
+        )
+        .expect_err("indefinite");
+        println!("indefinite: {e}");
+        assert_eq!(
+            e,
+            StatsError::NotPositiveSemiDefinite {
+                min_eigenvalue: -1.0,
+                tolerance: 2e-12
+            }
+        );
     }
 }

@@ -130,16 +130,6 @@ impl Study for Mc {
 
     fn design(&self, ctx: &Context<'_, TcmScenario>) -> Result<McDesign, StudyError> {
         let sc = ctx.scenario;
-        let held = ctx.shard.trials(sc.mc.samples as u64).len();
-        if held < 2 {
-            return Err(StudyError::input(
-                "sharding the samples",
-                format!(
-                    "shard {} of {} samples holds {held} samples; at least 2 are needed",
-                    ctx.shard, sc.mc.samples
-                ),
-            ));
-        }
         let (eph, launch, arrival) = ephemeris(sc)?;
         let d = design::run_with(sc, &eph, launch, arrival, Scope::MonteCarlo)
             .map_err(|e| StudyError::analysis("designing the trajectory", e))?;

@@ -65,8 +65,10 @@ impl Delivery {
         Ok(Self {
             sigma_b_r_km: sr,
             sigma_b_t_km: st,
+            // Clamped: for a singular covariance (two samples) rounding can leave |ρ| a few
+            // ulp above 1.
             rho: if sr > 0.0 && st > 0.0 {
-                cov[(0, 1)] / (sr * st)
+                (cov[(0, 1)] / (sr * st)).clamp(-1.0, 1.0)
             } else {
                 0.0
             },
@@ -253,12 +255,17 @@ fn delivery_of(records: &[SampleRecord], k: usize) -> Result<Delivery, StatsErro
     )
 }
 
-/// Compute the statistics.
+/// Compute the statistics. Every statistic is defined from one record on: σ's of one record
+/// are 0 ([`Summary`]'s convention) and its delivery a point mass; the sample covariance of
+/// two is singular (rank 1: ρ = ±1, a zero minor axis), which the ellipse and the impact
+/// probability take. A run has at least 2 samples (`mc.samples`); one record is what a
+/// shard's own preview may hold.
 ///
 /// # Errors
-/// [`StatsError`] for fewer than two records or a degenerate covariance.
+/// [`StatsError::Empty`] without records; [`StatsError::NonFinite`] or
+/// [`StatsError::NonFiniteEntry`] for a non-finite record.
 pub fn results(ctx: &McContext, records: &[SampleRecord]) -> Result<McResults, StatsError> {
-    if records.len() < 2 {
+    if records.is_empty() {
         return Err(StatsError::Empty);
     }
     let n = records.len();
