@@ -22,13 +22,10 @@ fn leftovers(dir: &Path) -> Vec<String> {
 /// Start a long `target mc` into `dir/out`, and wait until its staging folder exists (the run is
 /// past its checks and computing).
 fn start_long_run(dir: &Path) -> Child {
-    let child = Command::new(env!("CARGO_BIN_EXE_marsnet"))
-        .args(["-q", "target", "mc", "--trials", "200000", "--out", "out"])
-        .current_dir(dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
+    let child = common::spawn(
+        &["-q", "target", "mc", "--trials", "200000", "--out", "out"],
+        dir,
+    );
     let started = Instant::now();
     while leftovers(dir).is_empty() {
         assert!(

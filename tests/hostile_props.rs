@@ -10,7 +10,6 @@
 mod common;
 
 use std::path::Path;
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use proptest::prelude::*;
@@ -162,13 +161,7 @@ struct Outcome {
 
 /// Run the binary in `cwd`, killing it after [`HANG`].
 fn run(args: &[&str], cwd: &Path) -> Outcome {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_marsnet"))
-        .args(args)
-        .current_dir(cwd)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
+    let mut child = common::spawn(args, cwd);
     let started = Instant::now();
     loop {
         if child.try_wait().expect("wait").is_some() {

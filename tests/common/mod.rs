@@ -20,6 +20,18 @@ pub fn marsnet(args: &[&str], cwd: &Path) -> Output {
         .expect("runs the binary")
 }
 
+/// Start the built binary with `args` in `cwd`, stdout discarded and stderr captured (for a
+/// run the test signals, kills or times).
+pub fn spawn(args: &[&str], cwd: &Path) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_marsnet"))
+        .args(args)
+        .current_dir(cwd)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("starts the binary")
+}
+
 /// Run the built binary and assert it succeeded (printing its stderr if not).
 pub fn marsnet_ok(args: &[&str], cwd: &Path) -> Output {
     let out = marsnet(args, cwd);
