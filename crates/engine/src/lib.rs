@@ -56,7 +56,7 @@ pub use manifest::{MANIFEST_FILE, ShardManifest, read_manifest};
 pub use marsnet_output::dir::{MARKER_FILE, remove_staging_on_signals};
 pub use merge::merge;
 pub use outputs::Outputs;
-pub use record_check::{all_within, within};
+pub use record_check::{all_within, finite, within};
 pub use records::RECORDS_FILE;
 pub use request::{RunRequest, ScenarioChoice, Ui};
 pub use run::{Finished, run};

@@ -20,6 +20,18 @@ pub fn within(field: &str, value: f64, lo: f64, hi: f64) -> Result<(), String> {
     }
 }
 
+/// `value` of `field` must be finite (a linearised deviation, which has no physical bound).
+///
+/// # Errors
+/// The message naming the field and the value.
+pub fn finite(field: &str, value: f64) -> Result<(), String> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(format!("{field} = {value}: must be finite"))
+    }
+}
+
 /// Every value of `values` (named `field[i]`) must pass [`within`].
 ///
 /// # Errors
@@ -48,6 +60,8 @@ mod tests {
             Err("x_km = -3: must be finite and in [0, 2]".into())
         );
         assert!(within("x_km", f64::NAN, 0.0, 2.0).is_err());
+        assert_eq!(finite("d", 1e30), Ok(()));
+        assert_eq!(finite("d", f64::NAN), Err("d = NaN: must be finite".into()));
         assert_eq!(
             all_within("f", &[1.0, 1e30], 0.0, 10.0),
             Err("f[1] = 1e30: must be finite and in [0, 10]".into())
