@@ -14,6 +14,8 @@ use serde::de::{self, MapAccess, Visitor};
 use serde::ser::SerializeStruct;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use marsnet_scenario::{Checks, Rule, check_field};
+
 use crate::Body;
 use crate::frames::{CartesianState, PlanetRelative};
 
@@ -35,7 +37,30 @@ pub struct EntryInterface {
     pub heading_deg: f64,
 }
 
+/// Entry interface altitudes: above the reference sphere, below 1000 km (atmosphere tables end
+/// far below; InSight: 126 km, the probe paper: 125 km).
+const ALTITUDE: Rule = Rule::left_open(0.0, 1e6, "finite, within (0, 1e6] m");
+/// Latitudes off the poles (the heading is undefined there).
+const LATITUDE: Rule = Rule::open(-90.0, 90.0, "finite, within (-90, 90)");
+/// Entry speeds: at most 20 km/s (a Mars arrival from an Earth transfer enters at 5-8 km/s).
+const SPEED: Rule = Rule::left_open(0.0, 20_000.0, "finite, within (0, 20000] m/s");
+/// Descending flight-path angles.
+const DESCENDING: Rule = Rule::open(-90.0, 0.0, "finite, within (-90, 0) (descending)");
+
 impl EntryInterface {
+    /// The ranges of every scenario's entry interface (`target`'s `[entry]`, `link`'s
+    /// `[edl.entry]`), into the section `c`: altitude in (0, 1000] km, latitude in (−90°, 90°),
+    /// speed in (0, 20] km/s, a descending flight-path angle, finite longitude and heading.
+    pub fn validate_into(&self, mut c: Checks) {
+        let e = self;
+        check_field!(c, e.altitude_m, ALTITUDE);
+        check_field!(c, e.lat_deg, LATITUDE);
+        check_field!(c, e.lon_deg, Rule::FINITE);
+        check_field!(c, e.speed_m_s, SPEED);
+        check_field!(c, e.fpa_deg, DESCENDING);
+        check_field!(c, e.heading_deg, Rule::FINITE);
+    }
+
     /// The state in radians, as the given velocity (planet-relative when the speed, flight-path
     /// angle and heading are).
     pub fn planet_relative(&self) -> PlanetRelative {

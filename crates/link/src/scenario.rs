@@ -12,7 +12,7 @@
 use std::collections::BTreeSet;
 
 use marsnet_atmosphere::dispersion;
-use marsnet_dynamics::time::{TimeError, parse_utc, tdb_seconds_j2000};
+use marsnet_dynamics::time::{SECONDS_PER_DAY, TimeError, parse_utc, tdb_seconds_j2000};
 use marsnet_linkbudget::budget::{INSIGHT_UHF_HZ, LinkParams, PlasmaWindow};
 use marsnet_linkbudget::pattern::{GainPattern, PatternError};
 use marsnet_scenario::{Checks, Invalid, Rule, Validate, check_field};
@@ -109,7 +109,8 @@ pub fn utc_tdb_s(key: &'static str, value: &str) -> Result<f64, EpochError> {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MissionConfig {
-    /// Launch epoch, UTC (for the Lambert approach v∞ reported beside the EDL's own).
+    /// Launch epoch, UTC (for the Lambert approach v∞ reported beside the EDL's own): 30 to
+    /// 1500 days before `entry_utc` (an Earth–Mars transfer, the `tcm` scenario's range).
     pub launch_utc: String,
     /// Entry interface epoch, UTC, spacecraft event time.
     pub entry_utc: String,
@@ -138,11 +139,13 @@ impl Default for MissionConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TimelineConfig {
-    /// First time, s since entry (InSight: cruise-stage separation and carrier at E−7 min).
+    /// First time, s since entry (InSight: cruise-stage separation and carrier at E−7 min);
+    /// within 12 h before entry (the run's ephemeris covers the entry epochs ± 1 day).
     pub start_s: f64,
-    /// Last time after touchdown, s.
+    /// Last time after touchdown, s (at most 12 h, as `start_s`).
     pub after_touchdown_s: f64,
-    /// Grid step, s.
+    /// Grid step, s: in (0, 60], and at most [`MAX_GRID_SAMPLES`] samples over the timeline's
+    /// longest span ([`LinkScenario::latest_touchdown_s`]).
     pub step_s: f64,
     /// Start of the 8 kb/s relay (requirement window), s since entry.
     pub relay_start_s: f64,
@@ -163,9 +166,11 @@ impl Default for TimelineConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TransmitterConfig {
-    /// Carrier frequency, Hz.
+    /// Carrier frequency, Hz: from 30 MHz (VHF, above the ionospheric cut-offs of Earth and
+    /// Mars) to 40 GHz (Ka band, the highest deep-space allocation); InSight's UHF is 401.6 MHz.
     pub frequency_hz: f64,
-    /// RF output power, dBm (stand-in).
+    /// RF output power, dBm (stand-in): from -30 dBm (1 µW) to 60 dBm (1 kW, above any
+    /// spacecraft transmitter; deep-space TWTAs give at most a few hundred W).
     pub tx_power_dbm: f64,
     /// Transmit circuit loss, dB (stand-in).
     pub tx_circuit_loss_db: f64,
@@ -341,13 +346,16 @@ pub struct DteCase {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DteConfig {
-    /// Launch dates with their entry epochs.
+    /// Launch dates with their entry epochs: at most [`MAX_DTE_CASES`], each entry within
+    /// [`MAX_DTE_ENTRY_OFFSET_DAYS`] of `mission.entry_utc` (the run tabulates the ephemeris
+    /// hourly over every entry epoch).
     pub cases: Vec<DteCase>,
     /// "Earth set" elevation, deg (Table 1: time to 0° elevation).
     pub set_elevation_deg: f64,
-    /// Longest search for Earth set after landing, h.
+    /// Longest search for Earth set after landing, h (at most 48).
     pub set_search_h: f64,
-    /// Sub-Mars point series step, s.
+    /// Sub-Mars point series step, s: in (0, 3600], and at most [`MAX_GRID_SAMPLES`] samples
+    /// over the timeline's longest span.
     pub sub_mars_step_s: f64,
 }
 
@@ -421,9 +429,9 @@ pub struct PhasingConfig {
     pub mean_anomaly_min_deg: f64,
     /// Highest, deg.
     pub mean_anomaly_max_deg: f64,
-    /// Rows (mean anomalies).
+    /// Rows (mean anomalies), 2 to 4000, with rows × columns at most [`MAX_PHASING_CELLS`].
     pub rows: usize,
-    /// Columns (times from the timeline start to its end).
+    /// Columns (times from the timeline start to its end), 2 to 4000.
     pub columns: usize,
     /// Elevation mask after landing, deg.
     pub elevation_mask_deg: f64,
@@ -474,13 +482,15 @@ pub struct MarcoMapConfig {
     pub b_t_min_km: f64,
     /// B·T max, km.
     pub b_t_max_km: f64,
-    /// Grid points along each axis.
+    /// Grid points along each axis, 2 to 1000, with points² × map samples at most
+    /// [`MAX_MAP_EVALUATIONS`].
     pub points: usize,
     /// Transmit gain at a cone: this percentile over clock (the roll is unknown), %.
     pub clock_percentile: f64,
     /// Under the parachute: the worst gain within ± the wrist amplitude of the cone.
     pub wrist_worst_case: bool,
-    /// Map evaluation step, s.
+    /// Map evaluation step, s: in (0, 60], and at most [`MAX_GRID_SAMPLES`] samples from
+    /// `timeline.relay_start_s` over the timeline's longest span.
     pub step_s: f64,
 }
 
@@ -506,15 +516,17 @@ pub use marsnet_atmosphere::dispersion::AtmosphereDispersion;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct McConfig {
-    /// Number of cases (paper: 900).
+    /// Number of cases (paper: 900): 1 to 1000000, with cases × assets × timeline samples at
+    /// most [`MAX_TRACE_VALUES`] (the case traces are held in memory).
     pub cases: usize,
     /// Seed: case i draws from streams derived from (seed, i).
     pub seed: u64,
     /// "Minimum received power in the previous window_s seconds" at each trace time, s.
     pub window_s: f64,
-    /// Beard subtracted from the 1st percentile while the WPA is active, dB (paper 5.3).
+    /// Beard subtracted from the 1st percentile while the WPA is active, dB (paper 5.3; at
+    /// most 30 dB, beyond any multipath fading allowance).
     pub beard_wpa_db: f64,
-    /// Beard while the helix is active, dB (paper 3.7).
+    /// Beard while the helix is active, dB (paper 3.7; at most 30 dB).
     pub beard_helix_db: f64,
     /// Atmosphere model: "none", "ensemble" or "kl".
     pub atmosphere: AtmosphereDispersion,
@@ -522,13 +534,15 @@ pub struct McConfig {
     pub ensembles: Vec<String>,
     /// Embedded KL model for "kl".
     pub kl_model: String,
-    /// Entry flight-path angle, 3σ (normal), deg (InSight requirement ±0.21°).
+    /// Entry flight-path angle, 3σ (normal), deg (InSight requirement ±0.21°); below 10° (the
+    /// `target` Monte Carlo's range: wider flies entries far outside any corridor).
     pub entry_fpa_3sigma_deg: f64,
-    /// Entry heading (azimuth), 3σ (normal), deg (stand-in).
+    /// Entry heading (azimuth), 3σ (normal), deg (stand-in); below 10°.
     pub entry_heading_3sigma_deg: f64,
-    /// Entry speed, 3σ (normal), m/s (stand-in).
+    /// Entry speed, 3σ (normal), m/s (stand-in); below 1000 m/s (the `target` range).
     pub entry_speed_3sigma_m_s: f64,
-    /// Entry time, 3σ (normal), s (stand-in): shifts the assets' epochs against the EDL.
+    /// Entry time, 3σ (normal), s (stand-in): shifts the assets' epochs against the EDL. At
+    /// most 600 s (it pads the Monte Carlo's station grid; InSight: 3 s).
     pub entry_time_3sigma_s: f64,
     /// Hypersonic C_D (β), uniform ± this fraction (stand-in).
     pub aeroshell_cd_uniform_fraction: f64,
@@ -539,15 +553,16 @@ pub struct McConfig {
     pub trigger_3sigma_fraction: f64,
     /// Roll angle uniform over [0, 360) deg (uncontrolled); false: the scenario's roll.
     pub roll_uniform: bool,
-    /// Wrist amplitude uniform over [0, this], deg (paper: up to 11°).
+    /// Wrist amplitude uniform over [0, this], deg (paper: up to 11°; at most 90°).
     pub wrist_amplitude_max_deg: f64,
     /// Wrist phase uniform over [0, 360) deg; false: the scenario's phase.
     pub wrist_phase_uniform: bool,
-    /// Orbiter along-track timing, 3σ (normal), s (MRO's commitment ±30 s).
+    /// Orbiter along-track timing, 3σ (normal), s (MRO's commitment ±30 s; at most 600 s).
     pub orbiter_timing_3sigma_s: f64,
-    /// Flyby B·R and B·T, each 3σ (normal), km (stand-in).
+    /// Flyby B·R and B·T, each 3σ (normal), km (stand-in; at most 10000 km, beyond any
+    /// flyby delivery — MarCO's B-plane aimpoints are ~9500 km from Mars's centre).
     pub flyby_b_3sigma_km: f64,
-    /// Flyby periapsis time, 3σ (normal), s (stand-in).
+    /// Flyby periapsis time, 3σ (normal), s (stand-in; at most 600 s).
     pub flyby_time_3sigma_s: f64,
 }
 
@@ -703,16 +718,76 @@ impl LinkScenario {
     }
 }
 
+/// Most samples of one time grid of a run (timeline, sub-Mars series, MarCO map, EDL output),
+/// counted over the grid's longest span before the EDL is flown: the design holds about 8 KB
+/// per timeline sample, so this stays below ~2 GB.
+pub const MAX_GRID_SAMPLES: f64 = 200_000.0;
+/// Most link evaluations of the MarCO map (points² × map samples, about 1 µs each).
+pub const MAX_MAP_EVALUATIONS: f64 = 5e8;
+/// Most cells of the phasing map (rows × columns, about 15 µs and 600 bytes each).
+pub const MAX_PHASING_CELLS: usize = 1_000_000;
+/// Most values of the `link mc` case traces (cases × assets × timeline samples), held in
+/// memory as `f32`: 4 GB.
+pub const MAX_TRACE_VALUES: f64 = 1e9;
+/// Most assets of each kind (`[[orbiter]]`, `[[flyby]]`, `[[station]]`): every asset is
+/// evaluated on every grid, and the Monte Carlo's case traces grow with their count.
+pub const MAX_ASSETS_PER_KIND: usize = 100;
+/// Most launch dates of the DTE table (each scans up to `dte.set_search_h` for Earth set).
+pub const MAX_DTE_CASES: usize = 1000;
+/// Largest distance of a DTE case's entry epoch from `mission.entry_utc`, days.
+pub const MAX_DTE_ENTRY_OFFSET_DAYS: f64 = 366.0;
+
 /// Losses of the link budget.
 const LOSS_DB: Rule = Rule::non_negative("finite and >= 0 dB");
 /// Elevations (masks, Earth set).
 const ELEVATION: Rule = Rule::open(-90.0, 90.0, "in (-90, 90) deg");
 /// Evaluation steps.
 const STEP_S: Rule = Rule::left_open(0.0, 60.0, "in (0, 60] s");
-/// Durations and dispersion 3σ's and amplitudes.
-const NON_NEGATIVE: Rule = Rule::non_negative("finite and >= 0");
 /// Uniform ± fractions of the Monte Carlo.
 const FRACTION: Rule = Rule::right_open(0.0, 0.5, "in [0, 0.5)");
+/// How far the timeline reaches before entry and after touchdown: the run's ephemeris table
+/// covers the entry epochs ± 1 day.
+const BEFORE_ENTRY: Rule = Rule::closed(
+    -43_200.0,
+    0.0,
+    "in [-43200, 0] s (at most 12 h before entry)",
+);
+/// See [`BEFORE_ENTRY`].
+const HALF_DAY: Rule = Rule::closed(0.0, 43_200.0, "in [0, 43200] s (at most 12 h)");
+/// Angle 3σ's of the Monte Carlo (the `target` range: wider flies far outside any corridor).
+const ANGLE_3SIGMA: Rule = Rule::right_open(0.0, 10.0, "in [0, 10) deg");
+/// Timing 3σ's of the Monte Carlo: 10 min is far beyond any delivery or orbiter commitment.
+const TIME_3SIGMA: Rule = Rule::closed(0.0, 600.0, "in [0, 600] s");
+/// Beards of the Monte Carlo percentiles: beyond any multipath fading allowance above 30 dB.
+const BEARD_DB: Rule = Rule::closed(0.0, 30.0, "in [0, 30] dB");
+
+/// The longest span of a time grid of a run, known before the EDL is flown.
+struct Span {
+    /// Seconds.
+    s: f64,
+    /// What the span is, for messages.
+    what: String,
+}
+
+impl Span {
+    /// Samples of a grid over the span every `step_s`.
+    fn samples(&self, step_s: f64) -> f64 {
+        self.s / step_s + 1.0
+    }
+}
+
+/// The grid step `step_s` at `name` must give at most [`MAX_GRID_SAMPLES`] samples over
+/// `span` (checked only for a positive step and a finite span: other checks report the rest).
+fn grid_key(c: &mut Checks, name: &str, step_s: f64, span: &Span) {
+    let min = span.s / (MAX_GRID_SAMPLES - 1.0);
+    if span.s.is_finite() && step_s > 0.0 && step_s < min {
+        let message = format!(
+            "must be >= {min:.3e} s: at most 200000 samples over {} (got {step_s})",
+            span.what
+        );
+        c.push(name, message);
+    }
+}
 
 /// `spec` (a `builtin:` name or a file path) must load as an antenna pattern.
 fn pattern_key(c: &mut Checks, name: &str, spec: &str) {
@@ -734,7 +809,8 @@ fn range_key(c: &mut Checks, name: &str, (lo, hi): (f64, f64), allowed: &str) {
 }
 
 impl MissionConfig {
-    /// Epochs that parse, a site latitude in (-90, 90) deg.
+    /// Epochs that parse, a launch 30 to 1500 days before entry, a site latitude in (-90, 90)
+    /// deg.
     fn validate_into(&self, mut c: Checks) {
         for (name, utc) in [
             ("entry_utc", &self.entry_utc),
@@ -743,6 +819,17 @@ impl MissionConfig {
             let label = c.key(name);
             utc_key(&mut c, name, &label, utc);
         }
+        let launch = utc_tdb_s("mission.launch_utc", &self.launch_utc);
+        let entry = utc_tdb_s("mission.entry_utc", &self.entry_utc);
+        if let (Ok(l), Ok(e)) = (launch, entry) {
+            let days = (e - l) / SECONDS_PER_DAY;
+            if !(30.0..=1500.0).contains(&days) {
+                let message = format!(
+                    "must be 30 to 1500 days before mission.entry_utc (an Earth-Mars transfer; got {days:.1} days)"
+                );
+                c.push("launch_utc", message);
+            }
+        }
         let latitude = Rule::open(-90.0, 90.0, "a latitude in (-90, 90) deg");
         check_field!(c, self.site_lat_deg, latitude);
         check_field!(c, self.site_lon_deg, Rule::FINITE);
@@ -750,22 +837,47 @@ impl MissionConfig {
 }
 
 impl TimelineConfig {
-    /// A start at or before entry, a step in (0, 60] s, the relay after the start.
-    fn validate_into(&self, mut c: Checks) {
-        let before_entry = Rule::at_most(0.0, "finite and <= 0 (s since entry)");
-        check_field!(c, self.start_s, before_entry);
-        check_field!(c, self.after_touchdown_s, NON_NEGATIVE);
+    /// A start within 12 h before entry, an end within 12 h after touchdown, a step in (0, 60]
+    /// s giving at most [`MAX_GRID_SAMPLES`] samples over the timeline's longest `span` (see
+    /// [`TimelineConfig::span`]), the relay after the start.
+    fn validate_into(&self, mut c: Checks, span: &Span) {
+        check_field!(c, self.start_s, BEFORE_ENTRY);
+        check_field!(c, self.after_touchdown_s, HALF_DAY);
         check_field!(c, self.step_s, STEP_S);
+        grid_key(&mut c, "step_s", self.step_s, span);
         let after_start = Rule::at_least(self.start_s, "finite and >= timeline.start_s");
         check_field!(c, self.relay_start_s, after_start);
+    }
+
+    /// The longest span of a grid from `from_s` (s since entry, the key `from`) to the
+    /// timeline's end: `latest_touchdown_s` + `after_touchdown_s` (NaN when the start or the
+    /// end is out of its range: their checks report).
+    fn span(&self, from_s: f64, latest_touchdown_s: f64, from: &str) -> Span {
+        let in_range = BEFORE_ENTRY.holds(self.start_s) && HALF_DAY.holds(self.after_touchdown_s);
+        let s = if in_range {
+            latest_touchdown_s + self.after_touchdown_s - from_s
+        } else {
+            f64::NAN
+        };
+        let what = format!(
+            "the {s:.0} s from {from} to the latest touchdown ({latest_touchdown_s:.0} s after entry: twice edl.max_flight_s, the heat-shield delay and the slowest powered descent) + timeline.after_touchdown_s"
+        );
+        Span { s, what }
     }
 }
 
 impl TransmitterConfig {
-    /// A positive frequency, non-negative losses, patterns that load, an ordered plasma window.
+    /// A radio frequency from VHF to Ka band, a spacecraft's output power, non-negative losses,
+    /// patterns that load, an ordered plasma window.
     fn validate_into(&self, mut c: Checks) {
-        check_field!(c, self.frequency_hz, Rule::positive("finite and > 0 Hz"));
-        check_field!(c, self.tx_power_dbm, Rule::FINITE);
+        let band = Rule::closed(
+            30e6,
+            40e9,
+            "in [3e7, 4e10] Hz (30 MHz VHF to 40 GHz Ka band)",
+        );
+        check_field!(c, self.frequency_hz, band);
+        let power = Rule::closed(-30.0, 60.0, "in [-30, 60] dBm (1 uW to 1 kW)");
+        check_field!(c, self.tx_power_dbm, power);
         check_field!(c, self.tx_circuit_loss_db, LOSS_DB);
         pattern_key(&mut c, "wpa_pattern", &self.wpa_pattern);
         pattern_key(&mut c, "helix_pattern", &self.helix_pattern);
@@ -838,16 +950,33 @@ impl StationConfig {
 }
 
 impl DteConfig {
-    /// Entry epochs that parse, a set elevation, a search up to 48 h, a positive step.
-    fn validate_into(&self, mut c: Checks) {
+    /// At most [`MAX_DTE_CASES`] entry epochs that parse, each within
+    /// [`MAX_DTE_ENTRY_OFFSET_DAYS`] of the mission's `entry_tdb_s` (when it parses), a set
+    /// elevation, a search up to 48 h, a step in (0, 3600] s with at most [`MAX_GRID_SAMPLES`]
+    /// samples over the timeline's `span`.
+    fn validate_into(&self, mut c: Checks, entry_tdb_s: Option<f64>, span: &Span) {
+        let n = self.cases.len();
+        c.require("cases", n, n <= MAX_DTE_CASES, "at most 1000 launch dates");
         for (i, case) in self.cases.iter().enumerate() {
             let name = format!("cases[{i}].entry_utc");
-            utc_key(&mut c, name, "entry_utc", &case.entry_utc);
+            utc_key(&mut c, &name, "entry_utc", &case.entry_utc);
+            let t = parse_utc(&case.entry_utc).map(tdb_seconds_j2000);
+            if let (Ok(t), Some(entry)) = (t, entry_tdb_s) {
+                let days = (t - entry) / SECONDS_PER_DAY;
+                if days.abs() > MAX_DTE_ENTRY_OFFSET_DAYS {
+                    let message = format!(
+                        "must be within 366 days of mission.entry_utc (the run tabulates the ephemeris hourly over every entry epoch; got {days:.1} days)"
+                    );
+                    c.push(name, message);
+                }
+            }
         }
         check_field!(c, self.set_elevation_deg, ELEVATION);
         let search = Rule::left_open(0.0, 48.0, "in (0, 48] h");
         check_field!(c, self.set_search_h, search);
-        check_field!(c, self.sub_mars_step_s, Rule::positive("finite and > 0 s"));
+        let step = Rule::left_open(0.0, 3600.0, "in (0, 3600] s");
+        check_field!(c, self.sub_mars_step_s, step);
+        grid_key(&mut c, "sub_mars_step_s", self.sub_mars_step_s, span);
     }
 }
 
@@ -862,8 +991,18 @@ impl PhasingConfig {
         let anomalies = (self.mean_anomaly_min_deg, self.mean_anomaly_max_deg);
         let allowed = "finite and > mean_anomaly_min_deg";
         range_key(&mut c, "mean_anomaly_max_deg", anomalies, allowed);
-        for (name, n) in [("rows", self.rows), ("columns", self.columns)] {
+        let sides = [("rows", self.rows), ("columns", self.columns)];
+        for (name, n) in sides {
             c.require(name, n, (2..=4000).contains(&n), "in 2..=4000");
+        }
+        let sized = sides.iter().all(|(_, n)| (2..=4000).contains(n));
+        if sized && self.rows * self.columns > MAX_PHASING_CELLS {
+            let allowed = format!(
+                "at most {} with {} phasing.columns (at most 1000000 map cells)",
+                MAX_PHASING_CELLS / self.columns,
+                self.columns
+            );
+            c.require("rows", self.rows, false, &allowed);
         }
         let allowed = "finite, >= 0 and <= timeline.after_touchdown_s";
         let through = Rule::closed(0.0, scenario.timeline.after_touchdown_s, allowed);
@@ -886,8 +1025,10 @@ impl PhasingConfig {
 }
 
 impl MarcoMapConfig {
-    /// The map of a flyby among `flybys`: increasing B·R and B·T ranges, 2 to 1000 points.
-    fn validate_into(&self, mut c: Checks, flybys: &[FlybyConfig]) {
+    /// The map of a flyby among `flybys`: increasing B·R and B·T ranges, 2 to 1000 points, a
+    /// step in (0, 60] s with at most [`MAX_GRID_SAMPLES`] samples over `span` (from the relay
+    /// start) and at most [`MAX_MAP_EVALUATIONS`] evaluations.
+    fn validate_into(&self, mut c: Checks, flybys: &[FlybyConfig], span: &Span) {
         if !flybys.iter().any(|f| f.name == self.flyby) {
             let message = format!("must name a [[flyby]] (got `{}`)", self.flyby);
             c.push("flyby", message);
@@ -901,27 +1042,51 @@ impl MarcoMapConfig {
         let percentile = Rule::closed(0.0, 100.0, "in [0, 100] %");
         check_field!(c, self.clock_percentile, percentile);
         check_field!(c, self.step_s, STEP_S);
+        grid_key(&mut c, "step_s", self.step_s, span);
+        let samples = span.samples(self.step_s);
+        let nodes = (self.points * self.points) as f64;
+        let sampled = STEP_S.holds(self.step_s) && samples <= MAX_GRID_SAMPLES;
+        if points && sampled && nodes * samples > MAX_MAP_EVALUATIONS {
+            let most = (MAX_MAP_EVALUATIONS / samples).sqrt().floor();
+            let allowed = format!(
+                "at most {most} with {samples:.0} map samples (points² × samples at most 5e8 link evaluations)"
+            );
+            c.require("points", self.points, false, &allowed);
+        }
     }
 }
 
 impl McConfig {
-    /// Case count, a window of at least the timeline's `step_s`, non-negative 3σ's and
-    /// amplitudes, uniform fractions in [0, 0.5), the atmosphere dispersion's keys.
-    fn validate_into(&self, mut c: Checks, step_s: f64) {
+    /// Case count (with `traces_per_case` case-trace values each, at most
+    /// [`MAX_TRACE_VALUES`] in all), a window of at least the timeline's `step_s`, bounded
+    /// 3σ's, beards and amplitudes, uniform fractions in [0, 0.5), the atmosphere dispersion's
+    /// keys.
+    fn validate_into(&self, mut c: Checks, step_s: f64, traces_per_case: f64) {
         let cases = (1..=1_000_000).contains(&self.cases);
         c.require("cases", self.cases, cases, "in 1..=1000000");
+        let per_case = traces_per_case > 0.0;
+        if cases && per_case && self.cases as f64 * traces_per_case > MAX_TRACE_VALUES {
+            let allowed = format!(
+                "at most {:.0} with {traces_per_case:.0} case-trace values per case (assets × timeline samples; at most 1e9 values, 4 GB)",
+                (MAX_TRACE_VALUES / traces_per_case).floor()
+            );
+            c.require("cases", self.cases, false, &allowed);
+        }
         let window = Rule::at_least(step_s, "finite and >= timeline.step_s");
         check_field!(c, self.window_s, window);
-        check_field!(c, self.beard_wpa_db, NON_NEGATIVE);
-        check_field!(c, self.beard_helix_db, NON_NEGATIVE);
-        check_field!(c, self.entry_fpa_3sigma_deg, NON_NEGATIVE);
-        check_field!(c, self.entry_heading_3sigma_deg, NON_NEGATIVE);
-        check_field!(c, self.entry_speed_3sigma_m_s, NON_NEGATIVE);
-        check_field!(c, self.entry_time_3sigma_s, NON_NEGATIVE);
-        check_field!(c, self.wrist_amplitude_max_deg, NON_NEGATIVE);
-        check_field!(c, self.orbiter_timing_3sigma_s, NON_NEGATIVE);
-        check_field!(c, self.flyby_b_3sigma_km, NON_NEGATIVE);
-        check_field!(c, self.flyby_time_3sigma_s, NON_NEGATIVE);
+        check_field!(c, self.beard_wpa_db, BEARD_DB);
+        check_field!(c, self.beard_helix_db, BEARD_DB);
+        check_field!(c, self.entry_fpa_3sigma_deg, ANGLE_3SIGMA);
+        check_field!(c, self.entry_heading_3sigma_deg, ANGLE_3SIGMA);
+        let speed = Rule::right_open(0.0, 1000.0, "in [0, 1000) m/s");
+        check_field!(c, self.entry_speed_3sigma_m_s, speed);
+        check_field!(c, self.entry_time_3sigma_s, TIME_3SIGMA);
+        let wrist = Rule::closed(0.0, 90.0, "in [0, 90] deg");
+        check_field!(c, self.wrist_amplitude_max_deg, wrist);
+        check_field!(c, self.orbiter_timing_3sigma_s, TIME_3SIGMA);
+        let b = Rule::closed(0.0, 10_000.0, "in [0, 10000] km");
+        check_field!(c, self.flyby_b_3sigma_km, b);
+        check_field!(c, self.flyby_time_3sigma_s, TIME_3SIGMA);
         check_field!(c, self.aeroshell_cd_uniform_fraction, FRACTION);
         check_field!(c, self.parachute_cd_uniform_fraction, FRACTION);
         check_field!(c, self.trigger_3sigma_fraction, FRACTION);
@@ -930,7 +1095,102 @@ impl McConfig {
     }
 }
 
+/// Flight searched per EDL phase (entry to the parachute trigger, heat-shield jettison to
+/// separation): a Mars EDL phase lasts minutes (InSight: ~3.5 min to the parachute).
+const MAX_FLIGHT: Rule = Rule::left_open(0.0, 3600.0, "in (0, 3600] s");
+/// Heat-shield jettison after the parachute (InSight: 15 s).
+const HEATSHIELD_DELAY: Rule = Rule::closed(0.0, 600.0, "in [0, 600] s");
+/// Lander separation height above the surface (InSight: 1010 m).
+const SEPARATION_HEIGHT: Rule = Rule::left_open(0.0, 20_000.0, "in (0, 20000] m");
+/// Touchdown speeds: slower than 0.1 m/s is no landing system (MSL: 0.75 m/s, InSight 2.4 m/s);
+/// it also sets the longest powered descent.
+const TOUCHDOWN_SPEED: Rule = Rule::closed(0.1, 100.0, "in [0.1, 100] m/s");
+/// The EDL integrator's tolerances, with the integrator's own requirements and the `target`
+/// scenario's ranges: rtol in (0, 1e-2), positive absolute tolerances and largest step,
+/// events located to at most 1 ms.
+fn tolerances_into(mut c: Checks, t: &marsnet_dynamics::trajectory::Tolerances) {
+    check_field!(c, t.rtol, Rule::open(0.0, 1e-2, "finite, within (0, 1e-2)"));
+    check_field!(c, t.atol_position_m, Rule::positive("finite and > 0 m"));
+    check_field!(c, t.atol_velocity_m_s, Rule::positive("finite and > 0 m/s"));
+    check_field!(c, t.max_step_s, Rule::positive("finite and > 0 s"));
+    let events = Rule::left_open(0.0, 1e-3, "finite, within (0, 1e-3] s (events to <= 1 ms)");
+    check_field!(c, t.event_time_tol_s, events);
+}
+
+/// What the scenario adds to [`EdlConfig::validate`] for `edl`: the entry interface, the
+/// integrator tolerances, a flight search of at most 1 h per phase, an output step in (0, 60]
+/// s with at most [`MAX_GRID_SAMPLES`] samples up to `latest_touchdown_s`, a touchdown speed
+/// of at least 0.1 m/s (it sets the longest powered descent).
+fn edl_into(mut c: Checks, edl: &EdlConfig, latest_touchdown_s: f64) {
+    edl.entry.interface.validate_into(c.section("entry"));
+    tolerances_into(c.section("tolerances"), &edl.tolerances);
+    check_field!(c, edl.max_flight_s, MAX_FLIGHT);
+    check_field!(c, edl.output_step_s, STEP_S);
+    let span = Span {
+        s: latest_touchdown_s,
+        what: format!("the {latest_touchdown_s:.0} s from entry to the latest touchdown"),
+    };
+    grid_key(&mut c, "output_step_s", edl.output_step_s, &span);
+    let seq = &edl.sequence;
+    let mut s = c.section("sequence");
+    check_field!(s, seq.heatshield_delay_s, HEATSHIELD_DELAY);
+    check_field!(s, seq.separation_height_m, SEPARATION_HEIGHT);
+    let pd = &edl.powered_descent;
+    let mut p = c.section("powered_descent");
+    check_field!(p, pd.touchdown_speed_m_s, TOUCHDOWN_SPEED);
+}
+
 impl LinkScenario {
+    /// The latest touchdown the EDL allows, s after entry: the grids' span before the EDL is
+    /// flown. Entry to the parachute trigger and heat-shield jettison to separation each search
+    /// at most `edl.max_flight_s`, the heat-shield delay is fixed, and the kinematic powered
+    /// descent from the separation height takes at most 2 × height / touchdown speed.
+    pub fn latest_touchdown_s(&self) -> f64 {
+        let e = &self.edl;
+        let descent = 2.0 * e.sequence.separation_height_m / e.powered_descent.touchdown_speed_m_s;
+        2.0 * e.max_flight_s + e.sequence.heatshield_delay_s + descent
+    }
+
+    /// [`LinkScenario::latest_touchdown_s`] when the keys it depends on are in their ranges,
+    /// else NaN (the grids' sample counts then go unchecked: those keys' checks report).
+    fn checked_latest_touchdown_s(&self) -> f64 {
+        let (e, seq) = (&self.edl, &self.edl.sequence);
+        let in_range = MAX_FLIGHT.holds(e.max_flight_s)
+            && HEATSHIELD_DELAY.holds(seq.heatshield_delay_s)
+            && SEPARATION_HEIGHT.holds(seq.separation_height_m)
+            && TOUCHDOWN_SPEED.holds(e.powered_descent.touchdown_speed_m_s);
+        if in_range {
+            self.latest_touchdown_s()
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// Case-trace values of one `link mc` case: assets × `timeline` samples (NaN unless the
+    /// timeline's step and sample count are in range: their checks report).
+    fn traces_per_case(&self, timeline: &Span) -> f64 {
+        let assets = self.orbiters.len() + self.flybys.len() + self.stations.len();
+        let samples = timeline.samples(self.timeline.step_s);
+        if STEP_S.holds(self.timeline.step_s) && samples <= MAX_GRID_SAMPLES {
+            assets as f64 * samples
+        } else {
+            f64::NAN
+        }
+    }
+
+    /// At most [`MAX_ASSETS_PER_KIND`] orbiters, flybys and stations each.
+    fn asset_counts_into(&self, c: &mut Checks) {
+        let lists = [
+            ("orbiter", self.orbiters.len()),
+            ("flyby", self.flybys.len()),
+            ("station", self.stations.len()),
+        ];
+        for (name, n) in lists {
+            let allowed = format!("at most 100 [[{name}]] tables");
+            c.require(name, n, n <= MAX_ASSETS_PER_KIND, &allowed);
+        }
+    }
+
     /// `orbiter_gravity` must name a Mars constants set.
     fn gravity_into(&self, c: &mut Checks) {
         if marsnet_dynamics::mars::set(&self.orbiter_gravity).is_none() {
@@ -952,10 +1212,14 @@ impl Validate for LinkScenario {
     fn validate(&self) -> Vec<Invalid> {
         Checks::collect(|c| {
             self.mission.validate_into(c.section("mission"));
-            self.timeline.validate_into(c.section("timeline"));
+            let touchdown = self.checked_latest_touchdown_s();
+            let t = &self.timeline;
+            let timeline = t.span(t.start_s, touchdown, "timeline.start_s");
+            t.validate_into(c.section("timeline"), &timeline);
             if let Err(e) = self.edl.validate() {
                 c.section("edl").push(e.field(), e.to_string());
             }
+            edl_into(c.section("edl"), &self.edl, touchdown);
             self.transmitter.validate_into(c.section("transmitter"));
             self.gravity_into(c);
             let mut names = BTreeSet::new();
@@ -968,11 +1232,15 @@ impl Validate for LinkScenario {
             for (i, s) in self.stations.iter().enumerate() {
                 s.validate_into(c.section(format!("station[{i}]")), &mut names);
             }
-            self.dte.validate_into(c.section("dte"));
+            self.asset_counts_into(c);
+            let entry = self.entry_tdb_s().ok();
+            self.dte.validate_into(c.section("dte"), entry, &timeline);
             self.phasing.validate_into(c.section("phasing"), self);
-            let flybys = &self.flybys;
-            self.marco_map.validate_into(c.section("marco_map"), flybys);
-            self.mc.validate_into(c.section("mc"), self.timeline.step_s);
+            let relay = t.span(t.relay_start_s, touchdown, "timeline.relay_start_s");
+            self.marco_map
+                .validate_into(c.section("marco_map"), &self.flybys, &relay);
+            let traces = self.traces_per_case(&timeline);
+            self.mc.validate_into(c.section("mc"), t.step_s, traces);
         })
     }
 

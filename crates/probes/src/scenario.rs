@@ -98,7 +98,10 @@ impl Default for AtmosphereConfig {
 }
 
 /// Central entry state, planet-relative, at t = 0: the shared [`EntryInterface`] with this
-/// paper's defaults for the keys a scenario leaves out.
+/// paper's defaults for the keys a scenario leaves out. Validation wants an altitude in
+/// (0, 1000] km (the entry interface is near the top of the sensible atmosphere, ~125 km), a
+/// latitude in (-90, 90) deg, a descending flight-path angle and a speed of at most 20 km/s
+/// (a Mars arrival from an Earth transfer enters at 5-8 km/s).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(transparent)]
 pub struct EntryConfig(pub EntryInterface);
@@ -223,7 +226,8 @@ pub struct IntegratorConfig {
     pub max_step_s: f64,
     /// Event time tolerance, s.
     pub event_time_tol_s: f64,
-    /// Longest flight searched for impact or periapsis, days.
+    /// Longest flight searched for impact or periapsis, days (at most 365: separations are at
+    /// most 100 days before entry).
     pub max_flight_days: f64,
 }
 
@@ -258,13 +262,14 @@ impl IntegratorConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SweepConfig {
-    /// Jettison speeds of the speed sweep, cm/s.
+    /// Jettison speeds of the speed sweep, cm/s: at most [`MAX_LIST`] of them, each in
+    /// (0, 10000] (100 m/s, see `design.jettison_speed_m_s`).
     pub speeds_cm_s: Vec<f64>,
     /// Separation time of the speed sweep, days before entry.
     pub speeds_separation_days: f64,
-    /// Separation times of the time sweep, days before entry.
+    /// Separation times of the time sweep, days before entry (at most [`MAX_LIST`]).
     pub separations_days: Vec<f64>,
-    /// Jettison speed of the time sweep, cm/s.
+    /// Jettison speed of the time sweep, cm/s (in (0, 10000]).
     pub separations_speed_cm_s: f64,
 }
 
@@ -301,7 +306,8 @@ pub struct DemoConfig {
     pub radius_deg: f64,
     /// Number of targets on the circle.
     pub targets: usize,
-    /// Entry headings of the demonstration carriers, deg (90 = due East, 0 = due North).
+    /// Entry headings of the demonstration carriers, deg (90 = due East, 0 = due North); at
+    /// most 360 of them.
     pub headings_deg: Vec<f64>,
 }
 
@@ -342,7 +348,8 @@ impl Default for LinearityConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct DesignConfig {
-    /// The common jettison speed of every pair, m/s.
+    /// The common jettison speed of every pair, m/s (at most 100 m/s: a faster one is a
+    /// propulsive manoeuvre, not a jettison; the paper: 0.1 m/s).
     pub jettison_speed_m_s: f64,
     /// Jettison-time bracket [earliest-to-entry, latest-to-entry], days before entry.
     pub bracket_days: [f64; 2],
@@ -370,7 +377,7 @@ pub struct DesignConfig {
     pub refine_tol_m: f64,
     /// Refinement iteration limit.
     pub refine_max_iterations: usize,
-    /// The pairs (Table 2 inputs).
+    /// The pairs (Table 2 inputs), 1 to 100 of them.
     pub pairs: Vec<PairConfig>,
     /// Fig. 3.
     pub demo: DemoConfig,
@@ -451,9 +458,10 @@ pub struct McConfig {
     /// Carrier recoil from unbalanced pairs (beyond the paper): each jettison changes the
     /// carrier's velocity by −m_p (V_j+ + V_j−)/m_c, felt by every later jettison.
     pub carrier_recoil: bool,
-    /// Carrier mass with every probe aboard, before the first jettison, kg.
+    /// Carrier mass with every probe aboard, before the first jettison, kg (at most 1e5 kg,
+    /// 100 t: more than any Mars spacecraft).
     pub carrier_mass_kg: f64,
-    /// Mass of one probe, kg.
+    /// Mass of one probe, kg (at most 1e5 kg).
     pub probe_mass_kg: f64,
 }
 
@@ -509,6 +517,12 @@ const DAYS: Rule = Rule::left_open(0.0, 100.0, "finite, within (0, 100] days");
 const RTOL: Rule = Rule::open(0.0, 1e-2, "finite, within (0, 1e-2)");
 /// Uniform ± fractions of the Monte Carlo.
 const FRACTION: Rule = Rule::right_open(0.0, 1.0, "finite, within [0, 1)");
+/// Jettison speeds, cm/s: 100 m/s is a propulsive manoeuvre, not a jettison.
+const JETTISON_CM_S: Rule = Rule::left_open(0.0, 10_000.0, "finite, within (0, 10000] cm/s");
+/// Spacecraft masses: 100 t is more than any Mars spacecraft.
+const MASS_KG: Rule = Rule::left_open(0.0, 1e5, "finite, within (0, 1e5] kg");
+/// Most entries of a list of sweep values (each is a set of propagations; Table 1 has 8 and 5).
+pub const MAX_LIST: usize = 1000;
 
 impl Validate for TargetScenario {
     fn resolve_paths(&mut self, base: &std::path::Path) {
@@ -521,7 +535,7 @@ impl Validate for TargetScenario {
             if self.atmosphere.model == AtmosphereModel::Exponential {
                 self.atmosphere.validate_into(c.section("atmosphere"));
             }
-            entry_into(c.section("entry"), &self.entry);
+            self.entry.validate_into(c.section("entry"));
             let k = &self.carrier;
             let carrier = VehicleConfig {
                 beta_kg_m2: k.beta_kg_m2,
@@ -570,18 +584,6 @@ impl AtmosphereConfig {
     }
 }
 
-/// A central entry above the surface, descending, at a latitude in (-90, 90).
-fn entry_into(mut c: Checks, e: &EntryInterface) {
-    check_field!(c, e.altitude_m, POSITIVE);
-    let latitude = Rule::open(-90.0, 90.0, "finite, within (-90, 90)");
-    check_field!(c, e.lat_deg, latitude);
-    check_field!(c, e.lon_deg, Rule::FINITE);
-    check_field!(c, e.speed_m_s, POSITIVE);
-    let descending = Rule::open(-90.0, 0.0, "finite, within (-90, 0) (descending)");
-    check_field!(c, e.fpa_deg, descending);
-    check_field!(c, e.heading_deg, Rule::FINITE);
-}
-
 impl VehicleConfig {
     /// A positive ballistic coefficient, |L/D| < 5, a finite bank angle.
     fn validate_into(&self, mut c: Checks) {
@@ -593,7 +595,7 @@ impl VehicleConfig {
 }
 
 impl IntegratorConfig {
-    /// Positive tolerances and steps, events to at most 1 ms.
+    /// Positive tolerances and steps, events to at most 1 ms, flights searched up to a year.
     fn validate_into(&self, mut c: Checks) {
         check_field!(c, self.rtol, RTOL);
         check_field!(c, self.atol_position_m, POSITIVE);
@@ -602,25 +604,32 @@ impl IntegratorConfig {
         let allowed = "finite, within (0, 1e-3] (events to <= 1 ms)";
         let events = Rule::left_open(0.0, 1e-3, allowed);
         check_field!(c, self.event_time_tol_s, events);
-        check_field!(c, self.max_flight_days, POSITIVE);
+        let flight = Rule::left_open(0.0, 365.0, "finite, within (0, 365] days");
+        check_field!(c, self.max_flight_days, flight);
     }
 }
 
 impl SweepConfig {
-    /// At least one sweep, positive speeds, separations within (0, 100] days.
+    /// At least one sweep, at most [`MAX_LIST`] values each, jettison speeds up to 100 m/s,
+    /// separations within (0, 100] days.
     fn validate_into(&self, mut c: Checks) {
         if self.speeds_cm_s.is_empty() && self.separations_days.is_empty() {
             let message = "speeds_cm_s and separations_days cannot both be empty";
             c.push("speeds_cm_s", message);
         }
-        for (k, x) in self.speeds_cm_s.iter().enumerate() {
-            c.check(format!("speeds_cm_s[{k}]"), *x, POSITIVE);
-        }
-        for (k, x) in self.separations_days.iter().enumerate() {
-            c.check(format!("separations_days[{k}]"), *x, DAYS);
+        let lists = [
+            ("speeds_cm_s", &self.speeds_cm_s, JETTISON_CM_S),
+            ("separations_days", &self.separations_days, DAYS),
+        ];
+        for (name, values, rule) in lists {
+            let n = values.len();
+            c.require(name, n, n <= MAX_LIST, "a list of at most 1000 values");
+            for (k, x) in values.iter().enumerate() {
+                c.check(format!("{name}[{k}]"), *x, rule);
+            }
         }
         check_field!(c, self.speeds_separation_days, DAYS);
-        check_field!(c, self.separations_speed_cm_s, POSITIVE);
+        check_field!(c, self.separations_speed_cm_s, JETTISON_CM_S);
     }
 }
 
@@ -645,7 +654,8 @@ impl PairConfig {
 }
 
 impl DemoConfig {
-    /// Fig. 3: a separation time, a circle of (0, 30) deg, 1 to 3600 targets, finite headings.
+    /// Fig. 3: a separation time, a circle of (0, 30) deg, 1 to 3600 targets, 1 to 360 finite
+    /// headings.
     fn validate_into(&self, mut c: Checks) {
         check_field!(c, self.separation_days, DAYS);
         let radius = Rule::open(0.0, 30.0, "finite, within (0, 30)");
@@ -656,6 +666,9 @@ impl DemoConfig {
             let message = "needs at least one entry heading (e.g. [90.0, 0.0])";
             c.push("headings_deg", message);
         }
+        let n = self.headings_deg.len();
+        let allowed = "a list of at most 360 headings";
+        c.require("headings_deg", n, n <= 360, allowed);
         for (k, h) in self.headings_deg.iter().enumerate() {
             c.check(format!("headings_deg[{k}]"), *h, Rule::FINITE);
         }
@@ -675,10 +688,11 @@ impl LinearityConfig {
 }
 
 impl DesignConfig {
-    /// `target design` inputs: positive speeds, steps and tolerances, a jettison bracket
-    /// within (0, 100] days, the pairs, the Fig. 3 and Fig. 4 studies.
+    /// `target design` inputs: a jettison speed up to 100 m/s, positive steps and tolerances, a
+    /// jettison bracket within (0, 100] days, 1 to 100 pairs, the Fig. 3 and Fig. 4 studies.
     fn validate_into(&self, mut c: Checks) {
-        check_field!(c, self.jettison_speed_m_s, POSITIVE);
+        let jettison = Rule::left_open(0.0, 100.0, "finite, within (0, 100] m/s");
+        check_field!(c, self.jettison_speed_m_s, jettison);
         let [lo, hi] = self.bracket_days;
         if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo && hi <= 100.0) {
             c.push(
@@ -705,6 +719,8 @@ impl DesignConfig {
                 "needs at least one pair ([[design.pairs]] with name, downrange_km, crossrange_km)",
             );
         }
+        let n = self.pairs.len();
+        c.require("pairs", n, n <= 100, "a list of at most 100 pairs");
         for (k, p) in self.pairs.iter().enumerate() {
             p.validate_into(c.section(format!("pairs[{k}]")), &self.pairs[..k]);
         }
@@ -715,7 +731,7 @@ impl DesignConfig {
 
 impl McConfig {
     /// `target mc` inputs: trial counts, dispersions, the atmosphere dispersion's keys (a
-    /// density dispersion needs the tabulated atmosphere `model`), positive masses.
+    /// density dispersion needs the tabulated atmosphere `model`), masses up to 100 t.
     fn validate_into(&self, mut c: Checks, model: AtmosphereModel) {
         let trials = (1..=10_000_000).contains(&self.trials);
         c.require("trials", self.trials, trials, "within [1, 10000000]");
@@ -733,8 +749,8 @@ impl McConfig {
                 "density dispersions need a tabulated nominal atmosphere (atmosphere.model = \"table\"), or set mc.atmosphere = \"none\"",
             );
         }
-        check_field!(c, self.probe_mass_kg, POSITIVE);
-        check_field!(c, self.carrier_mass_kg, POSITIVE);
+        check_field!(c, self.probe_mass_kg, MASS_KG);
+        check_field!(c, self.carrier_mass_kg, MASS_KG);
         let n = self.decompose_trials;
         c.require("decompose_trials", n, n <= 1_000_000, "at most 1000000");
     }

@@ -31,7 +31,7 @@ mod validate;
 
 pub use embedded::{EmbeddedScenario, embedded, embedded_for, embedded_scenarios};
 pub use error::ScenarioError;
-pub use load::{Loaded, Origin, Source, load, unsigned_at};
+pub use load::{Loaded, Origin, Source, load, load_embedded, unsigned_at};
 pub use locate::line_of_key;
 pub use overrides::{Override, OverrideError};
 pub use table::{ReadError, TableError, TableLayout, TextTable};

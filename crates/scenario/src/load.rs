@@ -108,6 +108,31 @@ fn file_error(source: &Source, err: &toml::de::Error) -> ScenarioError {
     }
 }
 
+/// Load the embedded scenario `name` of `command` with `--set`-style overrides given as text
+/// (`"mc.trials=8"`), as the command line would: for trade studies, bindings and tests.
+///
+/// # Errors
+/// [`ScenarioError`]: an unknown name, a malformed override, or what [`load`] refuses.
+pub fn load_embedded<T>(
+    name: &str,
+    command: &str,
+    sets: &[&str],
+) -> Result<Loaded<T>, ScenarioError>
+where
+    T: DeserializeOwned + Serialize + Validate,
+{
+    let overrides = sets
+        .iter()
+        .map(|s| {
+            Override::new(s).map_err(|e| ScenarioError::Override {
+                arg: (*s).to_string(),
+                message: e.to_string(),
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    load(&Source::embedded(name, command)?, &overrides)
+}
+
 /// Load `T` from `source` with `overrides` applied in order, then validate it.
 pub fn load<T>(source: &Source, overrides: &[Override]) -> Result<Loaded<T>, ScenarioError>
 where

@@ -219,13 +219,10 @@ pub fn injection_covariance_rt(smaa_m: f64, smia_m: f64, theta_rad: f64) -> Matr
 pub fn ephemeris(sc: &TcmScenario) -> Result<(TabulatedEphemeris, f64, f64), DesignError> {
     let launch = sc.launch_tdb_s()?;
     let arrival = sc.arrival_tdb_s()?;
-    let pad = 3.0 * 86_400.0 + sc.bias.delta_tca_h.abs() * 3600.0;
     let bodies = [Body::Earth, Body::Mars, Body::Jupiter];
-    let (t0, t1, step) = (
-        launch - pad,
-        arrival + pad,
-        sc.trajectory.ephemeris_step_h * 3600.0,
-    );
+    // The span the scenario's node-count check bounded.
+    let (t0, t1) = sc.ephemeris_span_tdb_s(launch, arrival);
+    let step = sc.trajectory.ephemeris_step_h * 3600.0;
     let table = match &sc.ephemeris.spk_file {
         None => TabulatedEphemeris::new(&Vsop87Ephemeris::new(), &bodies, t0, t1, step)?,
         Some(f) => {

@@ -57,11 +57,14 @@ pub struct TrajectoryConfig {
     pub start_distance_km: f64,
     /// B-plane evaluation epoch: this long before entry, h (after the last TCM).
     pub bplane_eval_before_entry_h: f64,
-    /// Spacing of the tabulated ephemeris, h.
+    /// Spacing of the tabulated ephemeris, h: in (0, 48], with at most
+    /// [`MAX_EPHEMERIS_NODES`] nodes over [`TcmScenario::ephemeris_span_tdb_s`] (the design's
+    /// run time grows with the node count, about 5 ms a node).
     pub ephemeris_step_h: f64,
-    /// Convergence of the differential correction: B-plane miss, m.
+    /// Convergence of the differential correction: B-plane miss, m (at most 10 km: a larger
+    /// miss is not a converged nominal).
     pub tol_b_m: f64,
-    /// Convergence of the differential correction: time miss, s.
+    /// Convergence of the differential correction: time miss, s (at most 60 s).
     pub tol_t_s: f64,
 }
 
@@ -158,7 +161,8 @@ impl Default for AimpointConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct InjectionConfig {
-    /// 1σ B-plane ellipse semi-major axis, km.
+    /// 1σ B-plane ellipse semi-major axis, km (at most 5e6 km, about 10 × PHX's 562 070 km:
+    /// beyond any launch vehicle's injection accuracy).
     pub smaa_km: f64,
     /// 1σ B-plane ellipse semi-minor axis, km.
     pub smia_km: f64,
@@ -166,7 +170,8 @@ pub struct InjectionConfig {
     pub theta_deg: f64,
     /// Table 4's σ of the linearized flight time, days (for comparison only).
     pub reference_sigma_ltof_days: f64,
-    /// 1σ velocity error along TCM-1's non-critical direction, m/s.
+    /// 1σ velocity error along TCM-1's non-critical direction, m/s (at most 100 m/s, beyond
+    /// any launch vehicle's injection error).
     pub noncritical_sigma_m_s: f64,
     /// Alternative: a 6 × 6 injection covariance (e.g. the launch provider's ICM) at the start
     /// state, RTN of the Earth-relative start state or EME2000. When given it replaces the
@@ -196,7 +201,8 @@ pub struct BiasConfig {
     pub b_r_km: f64,
     /// B·T, km.
     pub b_t_km: f64,
-    /// Closest-approach time relative to the unbiased trajectory, h.
+    /// Closest-approach time relative to the unbiased trajectory, h (within ±720 h, 30 days;
+    /// it pads the ephemeris span; PHX: 32.6 to 75.7 h).
     pub delta_tca_h: f64,
     /// Table 5's spacecraft impact probability (for comparison only).
     pub reference_impact_probability: f64,
@@ -242,17 +248,19 @@ pub enum Targets {
     Entry,
 }
 
-/// Orbit-determination knowledge error at a TCM, target space, 1σ (default: no error).
+/// Orbit-determination knowledge error at a TCM, target space, 1σ (`Default`: no error; a
+/// scenario's `[[tcm]]` table must give it, see [`TcmConfig::od`]).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OdConfig {
-    /// σ B·R, km.
+    /// σ B·R, km (at most 1e6 km, beyond Mars's sphere of influence: no knowledge; TCM-1:
+    /// 6841 km).
     pub sigma_b_r_km: f64,
-    /// σ B·T, km.
+    /// σ B·T, km (at most 1e6 km).
     pub sigma_b_t_km: f64,
     /// Correlation of B·R and B·T.
     pub rho: f64,
-    /// σ of the time target, s.
+    /// σ of the time target, s (at most 1e6 s, 11.6 days; TCM-1: 1965 s).
     pub sigma_ltof_s: f64,
     /// Alternative: a 6 × 6 state-knowledge covariance at the TCM epoch (RTN of the
     /// heliocentric state or EME2000), mapped to target space through M Φ(t_eval, t_k); when
@@ -261,8 +269,8 @@ pub struct OdConfig {
     pub covariance: Option<StateCovariance>,
 }
 
-/// One trajectory-correction maneuver of the schedule (default: unnamed, untimed, three
-/// targets, no OD error, Q(i+1) = 0).
+/// One trajectory-correction maneuver of the schedule (`Default`: unnamed, untimed, three
+/// targets, no OD error, Q(i+1) = 0; a scenario's `[[tcm]]` table must give `od`).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct TcmConfig {
@@ -272,7 +280,10 @@ pub struct TcmConfig {
     pub time: String,
     /// `three` (B·R, B·T, time), `two` (time free) or `entry` (γ_E held, B-plane angle, time).
     pub targets: Targets,
-    /// OD knowledge error (default: Table 10's delivery σ's, a conservative stand-in).
+    /// OD knowledge error. Required in a `[[tcm]]` table (refused at `tcm[i].od` when left
+    /// out, rather than flying the TCM with zero navigation error; every shipped scenario gives
+    /// it, with Table 10's σ's); write the σ's as 0 for a TCM without one.
+    #[serde(default = "OdConfig::not_given")]
     pub od: OdConfig,
     /// Q(i+1): probability that the next maneuver is not executed (Table 11).
     pub q_next: f64,
@@ -316,9 +327,13 @@ pub struct McConfig {
     pub seed: u64,
     /// TCM-1/TCM-2 joint optimization of |ΔV1| + |ΔV2|.
     pub joint_tcm12: bool,
-    /// Radial (along B̂) bias of TCM-2's aimpoint, km (Close: 500).
+    /// Radial (along B̂) bias of TCM-2's aimpoint, km (Close: 500). Within ±20 000 km, about
+    /// 2.7 B-plane impact radii of Mars (7452 km for PHX Open): beyond that TCM-2 aims away
+    /// from Mars rather than biasing the approach, and removing even 20 000 km at TCM-3
+    /// (E−45 d) costs ~5 m/s.
     pub tcm2_radial_bias_km: f64,
-    /// Commanded ΔV below this is not executed, m/s.
+    /// Commanded ΔV below this is not executed, m/s (at most 1 m/s: a larger threshold skips
+    /// corrections the delivery needs; PHX 0.04 m/s).
     pub min_burn_m_s: f64,
     /// Table 11: Q at launch (probability that injection does not occur as planned).
     pub q_launch: f64,
@@ -459,6 +474,13 @@ impl RelativeTime {
 }
 
 impl TcmScenario {
+    /// The span of the tabulated ephemeris given the launch and arrival epochs (TDB s past
+    /// J2000): launch − pad to arrival + pad, the pad being 3 days + |`bias.delta_tca_h`|.
+    pub fn ephemeris_span_tdb_s(&self, launch_tdb_s: f64, arrival_tdb_s: f64) -> (f64, f64) {
+        let pad = 3.0 * SECONDS_PER_DAY + self.bias.delta_tca_h.abs() * 3600.0;
+        (launch_tdb_s - pad, arrival_tdb_s + pad)
+    }
+
     /// The launch epoch, TDB s past J2000.
     ///
     /// # Errors
@@ -476,6 +498,14 @@ impl TcmScenario {
     }
 }
 
+/// Most nodes of the tabulated ephemeris (the design's run time grows with the node count,
+/// about 5 ms a node: 20 000 nodes take ~100 s; PHX at 12 h: ~600).
+pub const MAX_EPHEMERIS_NODES: f64 = 20_000.0;
+
+/// Most TCMs of a schedule (each adds its K matrix, state-transition maps and Monte Carlo
+/// steps; PHX: 6).
+pub const MAX_TCMS: usize = 100;
+
 /// Sizes, tolerances and σ's that must be positive.
 const POSITIVE: Rule = Rule::positive("> 0");
 /// σ's and values that may be zero.
@@ -484,20 +514,24 @@ const NON_NEGATIVE: Rule = Rule::non_negative(">= 0");
 const PROBABILITY: Rule = Rule::closed(0.0, 1.0, "between 0 and 1");
 /// Angles in the B-plane.
 const ANGLE: Rule = Rule::closed(-360.0, 360.0, "between -360 and 360 deg");
+/// Ephemeris table steps.
+const EPHEMERIS_STEP: Rule = Rule::left_open(0.0, 48.0, "> 0 and <= 48 h");
 
 impl TrajectoryConfig {
     /// The numerical set-up: a start distance from 1e4 to 5e7 km, the B-plane evaluation
-    /// 0.05 to 240 h before entry, an ephemeris step up to 48 h, positive tolerances.
+    /// 0.05 to 240 h before entry, an ephemeris step up to 48 h, convergence to at most 10 km
+    /// and 60 s.
     fn validate_into(&self, mut c: Checks) {
         let allowed =
             "from 1e4 to 5e7 km (outside the Earth's sphere of influence, ~9.2e5 km, is best)";
         check_field!(c, self.start_distance_km, Rule::closed(1e4, 5e7, allowed));
         let eval = Rule::left_open(0.05, 240.0, "from 0.05 to 240 h");
         check_field!(c, self.bplane_eval_before_entry_h, eval);
-        let step = Rule::left_open(0.0, 48.0, "> 0 and <= 48 h");
-        check_field!(c, self.ephemeris_step_h, step);
-        check_field!(c, self.tol_b_m, POSITIVE);
-        check_field!(c, self.tol_t_s, POSITIVE);
+        check_field!(c, self.ephemeris_step_h, EPHEMERIS_STEP);
+        let miss = Rule::left_open(0.0, 10_000.0, "> 0 and <= 10000 m");
+        check_field!(c, self.tol_b_m, miss);
+        let time_miss = Rule::left_open(0.0, 60.0, "> 0 and <= 60 s");
+        check_field!(c, self.tol_t_s, time_miss);
     }
 }
 
@@ -532,13 +566,16 @@ impl AimpointConfig {
 }
 
 impl InjectionConfig {
-    /// A 1σ ellipse with SMIA <= SMAA, a valid covariance when given, σ's >= 0.
+    /// A 1σ ellipse up to 5e6 km with SMIA <= SMAA, a valid covariance when given, σ's >= 0
+    /// (the non-critical one at most 100 m/s).
     fn validate_into(&self, mut c: Checks) {
-        check_field!(c, self.smaa_km, POSITIVE);
+        let smaa = Rule::left_open(0.0, 5e6, "> 0 and <= 5e6 km");
+        check_field!(c, self.smaa_km, smaa);
         let smia = Rule::left_open(0.0, self.smaa_km, "> 0 and <= injection.smaa_km");
         check_field!(c, self.smia_km, smia);
         check_field!(c, self.theta_deg, ANGLE);
-        check_field!(c, self.noncritical_sigma_m_s, NON_NEGATIVE);
+        let velocity = Rule::closed(0.0, 100.0, "between 0 and 100 m/s");
+        check_field!(c, self.noncritical_sigma_m_s, velocity);
         if let Some(covariance) = &self.covariance {
             let key = c.key("covariance");
             covariance.validate(&key, c.problems());
@@ -548,12 +585,14 @@ impl InjectionConfig {
 }
 
 impl BiasConfig {
-    /// A finite aimpoint; the selection's probability in (0, 0.5), 0 or 2 to 3600 contour
+    /// A finite aimpoint, a TCA shift within 30 days; the selection's probability in (0, 0.5),
+    /// 0 or 2 to 3600 contour
     /// points, at most that many statistical points with 100 to 100000 samples each.
     fn validate_into(&self, mut c: Checks) {
         check_field!(c, self.b_r_km, Rule::FINITE);
         check_field!(c, self.b_t_km, Rule::FINITE);
-        check_field!(c, self.delta_tca_h, Rule::FINITE);
+        let shift = Rule::closed(-720.0, 720.0, "between -720 and 720 h (30 days)");
+        check_field!(c, self.delta_tca_h, shift);
         let allowed = "between 0 and 0.5 (exclusive)";
         check_field!(c, self.selection_probability, Rule::open(0.0, 0.5, allowed));
         let (points, n) = (self.selection_points, self.selection_statistical_points);
@@ -570,13 +609,45 @@ impl BiasConfig {
 }
 
 impl OdConfig {
-    /// Non-negative σ's, a correlation in (-1, 1).
+    /// What a `[[tcm]]` table without `od` reads as: NaN σ's and no covariance, which
+    /// validation reports as the missing key (see [`OdConfig::is_given`]).
+    fn not_given() -> Self {
+        Self {
+            sigma_b_r_km: f64::NAN,
+            sigma_b_t_km: f64::NAN,
+            rho: f64::NAN,
+            sigma_ltof_s: f64::NAN,
+            covariance: None,
+        }
+    }
+
+    /// Whether this is not [`OdConfig::not_given`].
+    fn is_given(&self) -> bool {
+        let sigmas = [
+            self.sigma_b_r_km,
+            self.sigma_b_t_km,
+            self.rho,
+            self.sigma_ltof_s,
+        ];
+        self.covariance.is_some() || !sigmas.iter().all(|v| v.is_nan())
+    }
+
+    /// Given; σ's from 0 to 1e6 (km, s), a correlation in (-1, 1).
     fn validate_into(&self, mut c: Checks) {
-        check_field!(c, self.sigma_b_r_km, NON_NEGATIVE);
-        check_field!(c, self.sigma_b_t_km, NON_NEGATIVE);
+        if !self.is_given() {
+            c.push(
+                "",
+                "is required: the TCM's orbit-determination knowledge error, e.g. od = { sigma_b_r_km = 1.91, sigma_b_t_km = 2.0, rho = -0.164, sigma_ltof_s = 0.606 } (write the sigmas as 0 for none)",
+            );
+            return;
+        }
+        let km = Rule::closed(0.0, 1e6, "between 0 and 1e6 km");
+        check_field!(c, self.sigma_b_r_km, km);
+        check_field!(c, self.sigma_b_t_km, km);
         let correlation = Rule::open(-1.0, 1.0, "between -1 and 1 (exclusive)");
         check_field!(c, self.rho, correlation);
-        check_field!(c, self.sigma_ltof_s, NON_NEGATIVE);
+        let s = Rule::closed(0.0, 1e6, "between 0 and 1e6 s");
+        check_field!(c, self.sigma_ltof_s, s);
     }
 }
 
@@ -623,12 +694,15 @@ impl TcmConfig {
 }
 
 impl McConfig {
-    /// 2 to 10000000 samples, a finite TCM-2 bias, a minimum burn >= 0, probabilities.
+    /// 2 to 10000000 samples, a TCM-2 bias within 20000 km, a minimum burn from 0 to 1 m/s,
+    /// probabilities.
     fn validate_into(&self, mut c: Checks) {
         let samples = (2..=10_000_000).contains(&self.samples);
         c.require("samples", self.samples, samples, "from 2 to 10000000");
-        check_field!(c, self.tcm2_radial_bias_km, Rule::FINITE);
-        check_field!(c, self.min_burn_m_s, NON_NEGATIVE);
+        let bias = Rule::closed(-20_000.0, 20_000.0, "between -20000 and 20000 km");
+        check_field!(c, self.tcm2_radial_bias_km, bias);
+        let burn = Rule::closed(0.0, 1.0, "between 0 and 1 m/s");
+        check_field!(c, self.min_burn_m_s, burn);
         check_field!(c, self.q_launch, PROBABILITY);
         check_field!(c, self.q_injection, PROBABILITY);
     }
@@ -665,12 +739,33 @@ impl TcmScenario {
         Some((l, a))
     }
 
-    /// At least one TCM, each valid and with a distinct column prefix; the TCM-1/2 joint
-    /// optimization needs two TCMs with the same three targets.
+    /// The ephemeris step must give at most [`MAX_EPHEMERIS_NODES`] nodes over
+    /// [`TcmScenario::ephemeris_span_tdb_s`] of the `epochs` (checked for a step and a TCA
+    /// shift in range: their own checks report the rest).
+    fn ephemeris_nodes_into(&self, c: &mut Checks, (launch, arrival): (f64, f64)) {
+        let step_h = self.trajectory.ephemeris_step_h;
+        let (t0, t1) = self.ephemeris_span_tdb_s(launch, arrival);
+        let span_h = (t1 - t0) / 3600.0;
+        let min = span_h / MAX_EPHEMERIS_NODES;
+        let shift_ok = self.bias.delta_tca_h.abs() <= 720.0;
+        if EPHEMERIS_STEP.holds(step_h) && shift_ok && step_h < min {
+            c.push(
+                "trajectory.ephemeris_step_h",
+                format!(
+                    "must be >= {min:.3} h: at most 20000 nodes over the {span_h:.0} h ephemeris span (launch - 3 d - |bias.delta_tca_h| to arrival + the same; the design takes ~5 ms a node) (got {step_h})"
+                ),
+            );
+        }
+    }
+
+    /// At least one and at most [`MAX_TCMS`] TCMs, each valid and with a distinct column
+    /// prefix; the TCM-1/2 joint optimization needs two TCMs with the same three targets.
     fn schedule_into(&self, c: &mut Checks, epochs: Option<(f64, f64)>) {
         if self.tcms.is_empty() {
             c.push("tcm", "needs at least one [[tcm]] table");
         }
+        let n = self.tcms.len();
+        c.require("tcm", n, n <= MAX_TCMS, "at most 100 [[tcm]] tables");
         let eval_before_entry_h = self.trajectory.bplane_eval_before_entry_h;
         let mut previous: Option<f64> = None;
         for (k, m) in self.tcms.iter().enumerate() {
@@ -714,6 +809,9 @@ impl Validate for TcmScenario {
     fn validate(&self) -> Vec<Invalid> {
         Checks::collect(|c| {
             let epochs = self.epochs_into(c);
+            if let Some(epochs) = epochs {
+                self.ephemeris_nodes_into(c, epochs);
+            }
             self.trajectory.validate_into(c.section("trajectory"));
             self.constants.validate_into(c.section("constants"));
             self.aimpoint.validate_into(c.section("aimpoint"));

@@ -215,7 +215,10 @@ fn one_record_gives_zero_sigmas_and_point_mass_probabilities() {
 /// point-mass probabilities.
 #[test]
 fn tcm_mc_shard_of_one_sample_runs() {
-    let c = run(&with_samples("phoenix-open", 3), Shard::new(3, 3).expect("shard"));
+    let c = run(
+        &with_samples("phoenix-open", 3),
+        Shard::new(3, 3).expect("shard"),
+    );
     assert_eq!(c.results.samples, 1);
     assert_defined(&c.results);
 }
