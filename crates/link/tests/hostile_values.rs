@@ -263,3 +263,14 @@ fn refuses_epochs_that_are_no_mission() {
         ),
     ]);
 }
+
+/// Issue 20 item 12: a bad planet constant is named at its own key and blamed on the `--set`
+/// (it used to be `edl.mu_m3_s2`, "default value").
+#[test]
+fn a_bad_planet_constant_is_named_at_its_key() {
+    let m = with(&["edl.body.mu_m3_s2=0"]).expect_err("μ = 0");
+    assert!(
+        m.starts_with("--set edl.body.mu_m3_s2=0: key `edl.body.mu_m3_s2`: mu_m3_s2 = 0 is not a physical value"),
+        "{m}"
+    );
+}

@@ -45,11 +45,11 @@ pub enum EdlConfigError {
 }
 
 impl EdlConfigError {
-    /// The offending field, dotted below `edl` (`body` for the planet).
-    pub fn field(&self) -> &'static str {
+    /// The offending field, dotted below `edl` (`body.mu_m3_s2` for the planet's μ).
+    pub fn field(&self) -> String {
         match self {
-            Self::Body(_) => "body",
-            Self::Value { field, .. } | Self::Order { field, .. } => field,
+            Self::Body(e) => format!("body.{}", e.field),
+            Self::Value { field, .. } | Self::Order { field, .. } => (*field).to_string(),
         }
     }
 }
