@@ -379,3 +379,20 @@ fn cli_paths_are_relative_to_the_scenario_and_written_absolute() {
         results(&third.path().join("l2"))
     );
 }
+
+/// Issue 20 item 8: `merge ... --out <one of its shards> --force` would overwrite an input.
+#[test]
+fn cli_merge_refuses_to_write_over_one_of_its_shards() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let names = common::shards(&["-q", "target", "mc", "--trials", "4"], 2, tmp.path());
+    let before = std::fs::read(tmp.path().join("s1/records.msgpack")).expect("records");
+    marsnet_fails(
+        &["-q", "merge", "s1", "s2", "--out", "s1", "--force"],
+        tmp.path(),
+        2,
+        &["is one of the shards being merged"],
+    );
+    assert_eq!(names, ["s1", "s2"]);
+    let after = std::fs::read(tmp.path().join("s1/records.msgpack")).expect("records");
+    assert_eq!(before, after, "the shard is untouched");
+}
