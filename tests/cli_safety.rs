@@ -396,3 +396,29 @@ fn cli_merge_refuses_to_write_over_one_of_its_shards() {
     let after = std::fs::read(tmp.path().join("s1/records.msgpack")).expect("records");
     assert_eq!(before, after, "the shard is untouched");
 }
+
+/// Issue 18 item 3 (on the engine's merge): an incomplete set names every missing shard and the
+/// command that runs it again; running the printed command and merging again gives the
+/// unsharded run, file by file.
+#[test]
+fn cli_merge_names_the_missing_shards_and_how_to_rerun_them() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let base = ["-q", "target", "mc", "--trials", "9", "--seed", "5"];
+    let names = common::shards(&base, 3, tmp.path());
+    common::marsnet_with(&base, &["--out", "whole"], tmp.path());
+    std::fs::remove_dir_all(tmp.path().join("s2")).expect("lose shard 2");
+    let err = marsnet_fails(
+        &["-q", "merge", "s1", "s3", "--out", "merged"],
+        tmp.path(),
+        2,
+        &["shard 2/3 is missing", "--shard 2/3 --out s2"],
+    );
+    let rerun = err
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("marsnet "))
+        .expect("a command line");
+    let args: Vec<&str> = rerun.split(' ').collect();
+    marsnet_ok(&args, tmp.path());
+    common::merge(true, &names, "merged", tmp.path());
+    common::assert_same_run(&tmp.path().join("whole"), &tmp.path().join("merged"));
+}

@@ -86,13 +86,55 @@ fn check_run(command: &str, shards: &[(PathBuf, ShardManifest)]) -> Result<(), E
         }
         seen[k - 1] = true;
     }
-    if let Some(missing) = seen.iter().position(|s| !s) {
-        return Err(EngineError::Merge(format!(
-            "shard {}/{n} is missing",
-            missing + 1
+    let missing: Vec<usize> = (1..=n).filter(|k| !seen[k - 1]).collect();
+    if !missing.is_empty() {
+        return Err(EngineError::Merge(missing_message(
+            command, first_dir, first, &missing,
         )));
     }
     Ok(())
+}
+
+/// Which shards are missing, and the commands that run them again: the present shard's
+/// config.toml holds the scenario, trial count and seed, so `--config` it with `--shard K/N`.
+/// The output folder follows the present one's name (`…-shard-K-of-N`, `…K`), else
+/// `shard-K-of-N` beside it.
+fn missing_message(command: &str, present: &Path, m: &ShardManifest, missing: &[usize]) -> String {
+    let n = m.shard.count;
+    let k0 = m.shard.index;
+    let name = present
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let out_for = |k: usize| {
+        let ours = format!("-shard-{k0}-of-{n}");
+        let renamed = if let Some(stem) = name.strip_suffix(&ours) {
+            format!("{stem}-shard-{k}-of-{n}")
+        } else if let Some(stem) = name.strip_suffix(&k0.to_string()) {
+            format!("{stem}{k}")
+        } else {
+            format!("shard-{k}-of-{n}")
+        };
+        present.with_file_name(renamed)
+    };
+    let list: Vec<String> = missing.iter().map(|k| format!("{k}/{n}")).collect();
+    let (noun, verb, pronoun) = if missing.len() == 1 {
+        ("shard", "is", "it")
+    } else {
+        ("shards", "are", "them")
+    };
+    let mut text = format!(
+        "{noun} {} {verb} missing; run {pronoun} again, then merge every shard:",
+        list.join(", ")
+    );
+    for &k in missing {
+        text.push_str(&format!(
+            "\n  marsnet -q {command} --config {} --shard {k}/{n} --out {}",
+            present.join("config.toml").display(),
+            out_for(k).display()
+        ));
+    }
+    text
 }
 
 /// The records of one shard, verified against its manifest and checked by the study.
