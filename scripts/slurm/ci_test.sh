@@ -8,15 +8,9 @@
 #    reruns it; the task resubmitted alone (--array=K), the merge equals the unsharded run.
 #   scripts/slurm/ci_test.sh MARSNET_BINARY
 set -euo pipefail
-marsnet="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
-repo="$(cd "$(dirname "$0")/../.." && pwd)"
-tmp="$(mktemp -d)"
-slurm="$tmp/slurm"
-cleanup() { "$repo/scripts/slurm/single_node.sh" stop "$slurm"; rm -rf "$tmp"; }
-trap cleanup EXIT
-eval "$("$repo/scripts/slurm/single_node.sh" start "$slurm")"
+# shellcheck source=scripts/slurm/session.sh
+source "$(dirname "$0")/session.sh"
 export MARSNET_BIN="$marsnet"
-cd "$tmp"
 
 # Wait until none of the jobs given is queued or running (at most 10 minutes).
 wait_jobs() {

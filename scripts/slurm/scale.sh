@@ -5,15 +5,10 @@
 # CSV bytes per trial. Not part of CI (minutes of work).
 #   scripts/slurm/scale.sh MARSNET_BINARY [TRIALS] [SHARDS]
 set -euo pipefail
-bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 trials="${2:-100000}"; shards="${3:-16}"
-repo="$(cd "$(dirname "$0")/../.." && pwd)"
-tmp="$(mktemp -d)"
-slurm="$tmp/slurm"
-cleanup() { "$repo/scripts/slurm/single_node.sh" stop "$slurm"; rm -rf "$tmp"; }
-trap cleanup EXIT
-eval "$("$repo/scripts/slurm/single_node.sh" start "$slurm")"
-cd "$tmp"
+# shellcheck source=scripts/slurm/session.sh
+source "$(dirname "$0")/session.sh"
+bin="$marsnet"
 # Each shard under /usr/bin/time: peak RSS (KiB) and wall (s) per task.
 cat > timed-marsnet <<WRAP
 #!/bin/bash
