@@ -436,3 +436,63 @@ fn cli_design_and_mc_inputs_are_validated_with_exit_2() {
         tmp.path(),
     );
 }
+
+/// Entry loads (issue 17 item 2): every probe flight of `target sweep` has its loads in
+/// `landing_sites.csv` (columns appended) and beside its site in `summary.json`; `target mc`
+/// reports their statistics; the nose radius is validated under its key.
+#[test]
+fn cli_target_loads_in_csv_summary_and_mc_statistics() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    marsnet_ok(&["-q", "target", "sweep", "--out", "s"], tmp.path());
+    let csv = std::fs::read_to_string(tmp.path().join("s/landing_sites.csv")).expect("csv");
+    let header = csv.lines().next().expect("header");
+    assert!(
+        header.starts_with(
+            "vj_cm_s,separation_days,probe,lat_deg,lon_deg,impact_s,peak_deceleration_g,"
+        ),
+        "{header}"
+    );
+    let s = summary(&tmp.path().join("s"));
+    let site = &s["results"]["nominal_site"];
+    for k in [
+        "peak_deceleration_g",
+        "peak_deceleration_time_s",
+        "peak_deceleration_altitude_km",
+        "peak_dynamic_pressure_pa",
+        "peak_heat_rate_w_cm2",
+        "heat_load_j_cm2",
+    ] {
+        let v = site[k]
+            .as_f64()
+            .unwrap_or_else(|| panic!("nominal_site lacks {k}: {site}"));
+        assert!(v > 0.0, "{k} = {v}");
+    }
+    // A 10 kg/m2 probe at 6 km/s, -12 deg: Allen-Eggers V^2 sin|g|/(2eH) ~ 12.6 g (H 11.1 km).
+    let g = site["peak_deceleration_g"].as_f64().expect("g");
+    assert!((9.0..16.0).contains(&g), "peak deceleration {g} g");
+    let rows = s["results"]["rows"].as_array().expect("rows");
+    assert_eq!(rows[0]["loads"].as_array().map(|l| l.len()), Some(4));
+
+    marsnet_ok(
+        &["-q", "target", "mc", "--trials", "8", "--out", "m"],
+        tmp.path(),
+    );
+    let m = summary(&tmp.path().join("m"));
+    let loads = &m["results"]["loads"];
+    assert_eq!(loads["flights"].as_u64(), Some(48), "{loads}");
+    for k in ["mean", "p99", "max"] {
+        assert!(
+            loads["peak_heat_rate_w_cm2"][k].as_f64().is_some(),
+            "{loads}"
+        );
+    }
+    for bad in ["0", "-1", "11", "nan"] {
+        let set = format!("probe.nose_radius_m={bad}");
+        marsnet_fails(
+            &["target", "sweep", "--set", &set],
+            tmp.path(),
+            2,
+            &["probe.nose_radius_m"],
+        );
+    }
+}

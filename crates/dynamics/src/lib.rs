@@ -7,6 +7,8 @@
 //! * [`sphere`] — great-circle distance, azimuth and destination point.
 //! * [`gravity`], [`vehicle`], [`eom`] — J2 gravity, drag and lift, Cartesian and spherical
 //!   equations of motion.
+//! * [`loads`] — entry loads of a flight: peak deceleration, dynamic pressure, Sutton–Graves
+//!   heat rate and heat load, from the integrator's dense output.
 //! * [`integrator`] — adaptive Dormand–Prince 5(4) with dense output and events, generic over
 //!   fixed-size systems.
 //! * [`conics`] — two-body elements and analytic Kepler propagation.
@@ -32,6 +34,7 @@ pub mod frames;
 pub mod gravity;
 pub mod integrator;
 pub mod lambert;
+pub mod loads;
 pub mod mars;
 pub mod mars_orientation;
 pub mod nbody;

@@ -3,6 +3,7 @@
 //! placed in (lifted out of [`crate::design`] so that the design, the demonstration and the
 //! linearity study share it without importing each other).
 
+use marsnet_dynamics::loads::FlightLoads;
 use serde::Serialize;
 
 use crate::delivery::{Delivery, Outcome};
@@ -16,6 +17,8 @@ pub struct Central {
     pub frame: DownrangeFrame,
     /// Impact time of the central trajectory, s after entry.
     pub impact_s: f64,
+    /// Entry loads of the central trajectory.
+    pub loads: FlightLoads,
 }
 
 /// Fly the central entry state to the surface and set up the downrange frame.
@@ -25,6 +28,7 @@ pub fn central(d: &Delivery<'_>, axis: DownrangeAxis) -> Result<Central, TargetE
             t_s,
             site,
             ground_track_rad,
+            loads,
             ..
         } => Ok(Central {
             frame: DownrangeFrame {
@@ -36,6 +40,7 @@ pub fn central(d: &Delivery<'_>, axis: DownrangeAxis) -> Result<Central, TargetE
                 radius_m: d.models().body.radius_m,
             },
             impact_s: t_s,
+            loads,
         }),
         Outcome::Missed {
             periapsis_altitude_m,
@@ -46,8 +51,8 @@ pub fn central(d: &Delivery<'_>, axis: DownrangeAxis) -> Result<Central, TargetE
     }
 }
 
-/// A landing site in `summary.json`: latitude and longitude, deg, and the impact time, s after
-/// entry.
+/// A landing site in `summary.json`: latitude and longitude, deg, the impact time, s after
+/// entry, and the flight's entry loads beside them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SiteSummary {
     /// Latitude, deg.
@@ -56,4 +61,7 @@ pub struct SiteSummary {
     pub lon_deg: f64,
     /// Impact time, s after entry.
     pub impact_s: f64,
+    /// Entry loads of the flight.
+    #[serde(flatten)]
+    pub loads: FlightLoads,
 }

@@ -7,9 +7,16 @@
 //! impact. The landing site is the planet-fixed geocentric latitude and east longitude at the
 //! impact time (the planet has turned by ω·t_impact since t = 0, when the inertial and fixed
 //! frames coincide).
+//!
+//! Every flight to the surface also measures its entry loads ([`marsnet_dynamics::loads`]:
+//! peak deceleration, dynamic pressure, Sutton–Graves heat rate with the probe's nose radius,
+//! heat load) on the integrator's dense output, without changing the trajectory — except the
+//! flights of a [`Delivery::without_loads`] (finite-difference Jacobians, Newton iterations:
+//! flights whose only product is a landing site), which skip that cost.
 
 use marsnet_atmosphere::Vacuum;
 use marsnet_dynamics::frames::{CartesianState, inertial_to_fixed};
+use marsnet_dynamics::loads::{FlightLoads, LoadsMeter};
 use marsnet_dynamics::sphere::LatLon;
 use marsnet_dynamics::trajectory::{Landing, Tolerances, fly_to_surface_with, propagate_to};
 use marsnet_dynamics::{CartesianEom, PlanetRelative, Rtn, Vehicle};
@@ -31,6 +38,9 @@ pub enum Outcome {
         ground_track_rad: f64,
         /// Atmospheric skips (periapsis passages) before impact.
         skips: u32,
+        /// Entry loads of the flight ([`FlightLoads::UNAVAILABLE`] for a delivery
+        /// [`Delivery::without_loads`]).
+        loads: FlightLoads,
     },
     /// Missed the planet (periapsis above the surface).
     Missed {
@@ -42,8 +52,13 @@ pub enum Outcome {
 impl Outcome {
     /// The landing site, or the error saying `what` missed.
     pub fn site(&self, what: impl Into<String>) -> Result<LatLon, TargetError> {
+        self.landed(what).map(|(site, _)| site)
+    }
+
+    /// The landing site and the flight's entry loads, or the error saying `what` missed.
+    pub fn landed(&self, what: impl Into<String>) -> Result<(LatLon, FlightLoads), TargetError> {
         match *self {
-            Outcome::Landed { site, .. } => Ok(site),
+            Outcome::Landed { site, loads, .. } => Ok((site, loads)),
             Outcome::Missed {
                 periapsis_altitude_m,
             } => Err(TargetError::Missed {
@@ -81,6 +96,8 @@ pub struct Delivery<'m> {
     entry: PlanetRelative,
     probe: Vehicle,
     tolerances: Tolerances,
+    /// Measure the entry loads of each flight.
+    measure_loads: bool,
 }
 
 impl<'m> Delivery<'m> {
@@ -91,6 +108,16 @@ impl<'m> Delivery<'m> {
             entry: models.entry,
             probe: models.probe,
             tolerances: models.tolerances,
+            measure_loads: true,
+        }
+    }
+
+    /// The same problem flown without measuring entry loads (for flights whose only product
+    /// is the landing site).
+    pub fn without_loads(&self) -> Self {
+        Self {
+            measure_loads: false,
+            ..*self
         }
     }
 
@@ -187,23 +214,34 @@ impl<'m> Delivery<'m> {
         self.carrier_from(self.entry_state(), t_s)
     }
 
-    /// Fly a probe from `(t_s, state)` to the surface.
+    /// Fly a probe from `(t_s, state)` to the surface, measuring its entry loads.
     pub fn fly(&self, t_s: f64, state: CartesianState) -> Result<Outcome, TargetError> {
         let m = self.models;
-        let landing = fly_to_surface_with(
-            &self.probe_eom(),
-            t_s,
-            state,
-            t_s + m.max_flight_s,
-            &self.tolerances,
-            |_| {},
-        )
+        let what = || format!("flying a probe from t = {:.0} s to the surface", t_s);
+        let eom = self.probe_eom();
+        let t_limit = t_s + m.max_flight_s;
+        let mut meter = self.measure_loads.then(|| LoadsMeter::new(m.probe_heating));
+        let landing = match &mut meter {
+            Some(meter) => {
+                fly_to_surface_with(&eom, t_s, state, t_limit, &self.tolerances, |seg| {
+                    meter.observe(&eom, seg)
+                })
+            }
+            None => fly_to_surface_with(&eom, t_s, state, t_limit, &self.tolerances, |_| {}),
+        }
         .map_err(|source| TargetError::Propagation {
-            what: format!("flying a probe from t = {:.0} s to the surface", t_s),
+            what: what(),
             source: Box::new(source),
         })?;
         Ok(match landing {
             Landing::Impact { t_s, state, skips } => {
+                let loads = match meter {
+                    Some(meter) => meter.finish().map_err(|source| TargetError::Loads {
+                        what: what(),
+                        source: Box::new(source),
+                    })?,
+                    None => FlightLoads::UNAVAILABLE,
+                };
                 let (r_f, v_f) = inertial_to_fixed(&m.body, t_s, &state);
                 let p = PlanetRelative::from_fixed(&m.body, &r_f, &v_f);
                 Outcome::Landed {
@@ -214,6 +252,7 @@ impl<'m> Delivery<'m> {
                     },
                     ground_track_rad: p.heading_rad,
                     skips,
+                    loads,
                 }
             }
             Landing::Miss {

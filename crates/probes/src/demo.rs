@@ -49,6 +49,9 @@ pub struct DemoCase {
     pub vj_m_s: f64,
     /// V_j in the carrier's RTN frame (r, θ, h), m/s.
     pub vj_rtn_m_s: [f64; 3],
+    /// Entry loads of the flight.
+    #[serde(flatten)]
+    pub loads: marsnet_dynamics::loads::FlightLoads,
 }
 
 /// The demonstration for all carriers.
@@ -86,7 +89,7 @@ pub fn run(base: &Delivery<'_>, cfg: &DesignConfig) -> Result<DemoResult, Target
                     let vj = pinv * offset(jac.nominal, target);
                     let what =
                         format!("demonstration probe at {alpha} deg, heading {heading_deg} deg");
-                    let site = d.jettison_inertial(&carrier, &vj)?.site(what)?;
+                    let (site, loads) = d.jettison_inertial(&carrier, &vj)?.landed(what)?;
                     let (dt, ct) = c.frame.distances_of(target);
                     let (da, ca) = c.frame.distances_of(site);
                     let to = offset(c.frame.center, target);
@@ -106,6 +109,7 @@ pub fn run(base: &Delivery<'_>, cfg: &DesignConfig) -> Result<DemoResult, Target
                         error_crossrange_km: (ca - ct) / 1000.0,
                         vj_m_s: vj.norm(),
                         vj_rtn_m_s: [rtn.x, rtn.y, rtn.z],
+                        loads,
                     })
                 })
                 .collect()

@@ -21,6 +21,7 @@
 //! V̂_j·ĥ), t_j and both errors.
 
 use marsnet_dynamics::body::SECONDS_PER_DAY;
+use marsnet_dynamics::loads::FlightLoads;
 use marsnet_dynamics::roots::brent;
 use marsnet_dynamics::sphere::{LatLon, distance_m};
 use nalgebra::{Vector2, Vector3};
@@ -110,6 +111,9 @@ pub struct ProbeDesign {
     pub error_km: f64,
     /// Newton refinement, if run.
     pub refined: Option<Refined>,
+    /// Entry loads of the linear design's flight.
+    #[serde(flatten)]
+    pub loads: FlightLoads,
 }
 
 /// One designed pair (a Table 2 row).
@@ -142,6 +146,8 @@ pub struct DesignResult {
     pub central_lon_deg: f64,
     /// Impact time of the central trajectory, s.
     pub central_impact_s: f64,
+    /// Entry loads of the central trajectory.
+    pub central_loads: FlightLoads,
     /// Downrange azimuth, deg from north.
     pub downrange_azimuth_deg: f64,
     /// The common jettison speed, m/s.
@@ -246,7 +252,7 @@ pub fn run(d: &Delivery<'_>, cfg: &DesignConfig) -> Result<DesignResult, TargetE
             let probe =
                 |s: f64, target: LatLon, name: String| -> Result<ProbeDesign, TargetError> {
                     let v = vj * s;
-                    let site = landing_site(d, lin.carrier(), &v, &name)?;
+                    let (site, loads) = d.jettison_inertial(lin.carrier(), &v)?.landed(&name)?;
                     let refined = if cfg.refine {
                         let (vr, err, iters, ok) = refine(
                             d,
@@ -276,6 +282,7 @@ pub fn run(d: &Delivery<'_>, cfg: &DesignConfig) -> Result<DesignResult, TargetE
                         lon_deg: site.lon_deg(),
                         error_km: distance_m(site, target, r_m) / 1000.0,
                         refined,
+                        loads,
                     })
                 };
             let (plus, minus) = rayon::join(
@@ -299,6 +306,7 @@ pub fn run(d: &Delivery<'_>, cfg: &DesignConfig) -> Result<DesignResult, TargetE
         central_lat_deg: frame.center.lat_deg(),
         central_lon_deg: frame.center.lon_deg(),
         central_impact_s: c.impact_s,
+        central_loads: c.loads,
         downrange_azimuth_deg: frame.azimuth_rad.to_degrees(),
         vj_m_s: v0,
         pairs,

@@ -171,6 +171,7 @@ impl DesignSummary {
                 lat_deg: n.central_lat_deg,
                 lon_deg: n.central_lon_deg,
                 impact_s: n.central_impact_s,
+                loads: n.central_loads,
             },
             downrange_azimuth_deg: n.downrange_azimuth_deg,
             vj_m_s: n.vj_m_s,

@@ -21,6 +21,15 @@ pub enum TargetError {
         #[source]
         source: Box<TrajectoryError>,
     },
+    /// The entry loads of a flight could not be measured.
+    #[error("{what}: measuring the entry loads")]
+    Loads {
+        /// Which trajectory.
+        what: String,
+        /// The cause (a density lookup).
+        #[source]
+        source: Box<marsnet_dynamics::EomError>,
+    },
     /// The carrier state has no RTN frame (rectilinear motion).
     #[error("carrier state at t = {t_s} s has no RTN frame (position parallel to velocity)")]
     DegenerateRtn {

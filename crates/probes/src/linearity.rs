@@ -19,6 +19,7 @@ use crate::delivery::{Delivery, Outcome};
 use crate::error::TargetError;
 use crate::scenario::DesignConfig;
 use crate::targeting::{Jacobian, offset};
+use marsnet_dynamics::loads::FlightLoads;
 
 /// One point of the study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -37,6 +38,9 @@ pub struct LinearityPoint {
     pub missed: bool,
     /// Atmospheric skips before impact (0 for a direct entry).
     pub skips: u32,
+    /// Entry loads of the flight (NaN, written null, if missed).
+    #[serde(flatten)]
+    pub loads: FlightLoads,
 }
 
 /// Run the Fig. 4 study.
@@ -59,7 +63,9 @@ pub fn run(d: &Delivery<'_>, cfg: &DesignConfig) -> Result<Vec<LinearityPoint>, 
                 .at_angle_linear(f64::to_radians(alpha), delta.to_radians());
             let vj = pinv * offset(jac.nominal, target);
             Ok(match d.jettison_inertial(&carrier, &vj)? {
-                Outcome::Landed { site, skips, .. } => LinearityPoint {
+                Outcome::Landed {
+                    site, skips, loads, ..
+                } => LinearityPoint {
                     offset_deg: delta,
                     direction,
                     error_deg: central_angle_rad(site, target).to_degrees(),
@@ -67,6 +73,7 @@ pub fn run(d: &Delivery<'_>, cfg: &DesignConfig) -> Result<Vec<LinearityPoint>, 
                     vj_m_s: vj.norm(),
                     missed: false,
                     skips,
+                    loads,
                 },
                 Outcome::Missed { .. } => LinearityPoint {
                     offset_deg: delta,
@@ -76,6 +83,7 @@ pub fn run(d: &Delivery<'_>, cfg: &DesignConfig) -> Result<Vec<LinearityPoint>, 
                     vj_m_s: vj.norm(),
                     missed: true,
                     skips: 0,
+                    loads: FlightLoads::UNAVAILABLE,
                 },
             })
         })

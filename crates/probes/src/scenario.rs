@@ -9,6 +9,7 @@ use marsnet_atmosphere::{
 };
 use marsnet_dynamics::body::SECONDS_PER_DAY;
 use marsnet_dynamics::entry::EntryInterface;
+use marsnet_dynamics::loads::Heating;
 use marsnet_dynamics::trajectory::Tolerances;
 use marsnet_dynamics::{Body, PlanetRelative, Vehicle};
 use marsnet_scenario::{Checks, Invalid, Rule, Validate, check_field, resolve_path};
@@ -152,7 +153,15 @@ pub struct VehicleConfig {
     pub lift_to_drag: f64,
     /// Bank angle, deg.
     pub bank_deg: f64,
+    /// Nose radius for the Sutton–Graves stagnation-point heat rate, m (finite, in (0, 10]).
+    pub nose_radius_m: f64,
 }
+
+/// STAND-IN probe nose radius, m: the paper gives no probe size. From β = m/(C_D A) = 10
+/// kg/m² with the scenario's 12 kg probe (`mc.probe_mass_kg`, itself a stand-in) and C_D ≈ 1
+/// (blunt sphere-cone, hypersonic): A = 1.2 m², a 1.24 m aeroshell; the nose radius half the
+/// base radius (MSL's 70° sphere-cone: r_n = 1.125 m on 4.5 m) gives 0.31 m.
+pub const PROBE_NOSE_RADIUS_M: f64 = 0.31;
 
 impl Default for VehicleConfig {
     fn default() -> Self {
@@ -160,6 +169,7 @@ impl Default for VehicleConfig {
             beta_kg_m2: 10.0,
             lift_to_drag: 0.0,
             bank_deg: 0.0,
+            nose_radius_m: PROBE_NOSE_RADIUS_M,
         }
     }
 }
@@ -541,6 +551,8 @@ impl Validate for TargetScenario {
                 beta_kg_m2: k.beta_kg_m2,
                 lift_to_drag: k.lift_to_drag,
                 bank_deg: k.bank_deg,
+                // The carrier never flies to the surface in `target`: no heating input.
+                nose_radius_m: PROBE_NOSE_RADIUS_M,
             };
             self.probe.validate_into(c.section("probe"));
             carrier.validate_into(c.section("carrier"));
@@ -585,12 +597,15 @@ impl AtmosphereConfig {
 }
 
 impl VehicleConfig {
-    /// A positive ballistic coefficient, |L/D| < 5, a finite bank angle.
+    /// A positive ballistic coefficient, |L/D| < 5, a finite bank angle, a nose radius in
+    /// (0, 10] m.
     fn validate_into(&self, mut c: Checks) {
         check_field!(c, self.beta_kg_m2, POSITIVE);
         let lift = Rule::open(-5.0, 5.0, "finite with |L/D| < 5");
         check_field!(c, self.lift_to_drag, lift);
         check_field!(c, self.bank_deg, Rule::FINITE);
+        let nose = Rule::left_open(0.0, 10.0, "finite, within (0, 10] m");
+        check_field!(c, self.nose_radius_m, nose);
     }
 }
 
@@ -777,6 +792,8 @@ pub struct Models {
     pub nominal_table: Option<DensityTable>,
     /// Probe aerodynamics.
     pub probe: Vehicle,
+    /// Probe stagnation-point heating (Sutton–Graves, Mars, the probe's nose radius).
+    pub probe_heating: Heating,
     /// Back-propagation aerodynamics (`None`: vacuum).
     pub backprop: Option<Vehicle>,
     /// Entry state at t = 0.
@@ -837,6 +854,7 @@ impl TargetScenario {
             atmosphere,
             nominal_table,
             probe,
+            probe_heating: Heating::mars(self.probe.nose_radius_m),
             backprop,
             entry: self.entry.state(),
             tolerances: self.integrator.tolerances(),

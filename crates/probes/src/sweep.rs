@@ -9,6 +9,7 @@
 //! fixed speed, merged and ordered by speed then separation time as in Table 1.
 
 use marsnet_dynamics::body::SECONDS_PER_DAY;
+use marsnet_dynamics::loads::FlightLoads;
 use marsnet_dynamics::sphere::LatLon;
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -48,6 +49,8 @@ pub struct ProbeSite {
     pub lon_deg: f64,
     /// Impact time, s after the central entry.
     pub impact_s: f64,
+    /// Entry loads of the flight.
+    pub loads: FlightLoads,
 }
 
 /// The result of one case.
@@ -100,12 +103,13 @@ pub fn cases(cfg: &SweepConfig) -> Vec<SweepCase> {
     c
 }
 
-fn site(probe: &str, t_s: f64, s: LatLon) -> ProbeSite {
+fn site(probe: &str, t_s: f64, s: LatLon, loads: FlightLoads) -> ProbeSite {
     ProbeSite {
         probe: probe.to_string(),
         lat_deg: s.lat_deg(),
         lon_deg: s.lon_deg(),
         impact_s: t_s,
+        loads,
     }
 }
 
@@ -113,7 +117,12 @@ fn site(probe: &str, t_s: f64, s: LatLon) -> ProbeSite {
 pub fn run(models: &Models, cfg: &SweepConfig) -> Result<SweepResult, TargetError> {
     let d = Delivery::new(models);
     let nominal = match d.fly(0.0, d.entry_state())? {
-        Outcome::Landed { t_s, site: s, .. } => site("nominal", t_s, s),
+        Outcome::Landed {
+            t_s,
+            site: s,
+            loads,
+            ..
+        } => site("nominal", t_s, s, loads),
         Outcome::Missed {
             periapsis_altitude_m,
         } => {
@@ -139,7 +148,7 @@ pub fn run(models: &Models, cfg: &SweepConfig) -> Result<SweepResult, TargetErro
     let jobs: Vec<(usize, usize)> = (0..cases.len())
         .flat_map(|c| (0..SWEEP_PROBES.len()).map(move |p| (c, p)))
         .collect();
-    let landed: Vec<(f64, LatLon)> = jobs
+    let landed: Vec<(f64, LatLon, FlightLoads)> = jobs
         .par_iter()
         .map(|&(c, p)| {
             let case = cases[c];
@@ -151,7 +160,9 @@ pub fn run(models: &Models, cfg: &SweepConfig) -> Result<SweepResult, TargetErro
                 case.vj_cm_s, case.separation_days
             );
             match d.jettison_rtn(carrier, &vj)? {
-                Outcome::Landed { t_s, site, .. } => Ok((t_s, site)),
+                Outcome::Landed {
+                    t_s, site, loads, ..
+                } => Ok((t_s, site, loads)),
                 Outcome::Missed {
                     periapsis_altitude_m,
                 } => Err(TargetError::Missed {
@@ -167,7 +178,7 @@ pub fn run(models: &Models, cfg: &SweepConfig) -> Result<SweepResult, TargetErro
         .enumerate()
         .map(|(c, case)| {
             let chunk = &landed[c * SWEEP_PROBES.len()..(c + 1) * SWEEP_PROBES.len()];
-            let sites: Vec<LatLon> = chunk.iter().map(|(_, s)| *s).collect();
+            let sites: Vec<LatLon> = chunk.iter().map(|(_, s, _)| *s).collect();
             // SWEEP_PROBES has four entries, so there are always six pairs.
             let (min, max) = extreme_pairs(&sites, radius).expect("four sites have pairs");
             SweepRow {
@@ -179,7 +190,7 @@ pub fn run(models: &Models, cfg: &SweepConfig) -> Result<SweepResult, TargetErro
                 sites: chunk
                     .iter()
                     .zip(SWEEP_PROBES.iter())
-                    .map(|((t, s), (name, _))| site(name, *t, *s))
+                    .map(|((t, s, l), (name, _))| site(name, *t, *s, *l))
                     .collect(),
             }
         })
@@ -206,6 +217,8 @@ pub struct SweepRowSummary {
     pub sites: Vec<[f64; 2]>,
     /// Impact times, s after entry, in [`SWEEP_PROBES`] order.
     pub impact_s: Vec<f64>,
+    /// Entry loads of each flight, in [`SWEEP_PROBES`] order.
+    pub loads: Vec<FlightLoads>,
 }
 
 /// The `results` of `summary.json` for `target sweep` (10-target.md contract:
@@ -230,6 +243,7 @@ impl SweepSummary {
                 lat_deg: r.nominal.lat_deg,
                 lon_deg: r.nominal.lon_deg,
                 impact_s: r.nominal.impact_s,
+                loads: r.nominal.loads,
             },
             rows: r
                 .rows
@@ -243,6 +257,7 @@ impl SweepSummary {
                     max_pair: row.max_pair.clone(),
                     sites: row.sites.iter().map(|s| [s.lat_deg, s.lon_deg]).collect(),
                     impact_s: row.sites.iter().map(|s| s.impact_s).collect(),
+                    loads: row.sites.iter().map(|s| s.loads).collect(),
                 })
                 .collect(),
         }

@@ -40,15 +40,15 @@ pub fn offset(from: LatLon, p: LatLon) -> Vector2<f64> {
     Vector2::new(wrap_pi(p.lon_rad - from.lon_rad), p.lat_rad - from.lat_rad)
 }
 
-/// The landing site of a probe jettisoned from `carrier` with inertial `vj`; a miss is an error
-/// naming `what`.
+/// The landing site of a probe jettisoned from `carrier` with inertial `vj` (flown without
+/// measuring its entry loads); a miss is an error naming `what`.
 pub fn landing_site(
     d: &Delivery<'_>,
     carrier: &Carrier,
     vj: &Vector3<f64>,
     what: &str,
 ) -> Result<LatLon, TargetError> {
-    d.jettison_inertial(carrier, vj)?.site(what)
+    d.without_loads().jettison_inertial(carrier, vj)?.site(what)
 }
 
 impl Jacobian {

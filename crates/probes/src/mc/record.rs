@@ -4,12 +4,14 @@
 
 use std::fmt::Write as _;
 
+use marsnet_dynamics::loads::FlightLoads;
 use marsnet_dynamics::sphere::LatLon;
 use marsnet_engine::{all_within, within};
 use marsnet_output::csv::number_cell;
 use serde::{Deserialize, Serialize};
 
 use crate::mc::draws::{AtmosphereDraw, Draws};
+use crate::tables::loads as load_columns;
 
 /// How a trial ended.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -64,6 +66,8 @@ pub struct TrialRecord {
     pub vj_factor: Vec<f64>,
     /// What went wrong (missed probe or error), empty when ok.
     pub message: String,
+    /// Entry loads of each probe's flight, probe order (empty unless ok).
+    pub loads: Vec<FlightLoads>,
 }
 
 /// The longest distance on Mars's surface (half a great circle of the 3396.19 km sphere,
@@ -103,6 +107,9 @@ impl TrialRecord {
                 within(&format!("sites_deg[{i}].lat"), *lat, -90.0, 90.0)?;
                 within(&format!("sites_deg[{i}].lon"), *lon, -360.0, 360.0)?;
             }
+            for (i, l) in self.loads.iter().enumerate() {
+                check_loads(&format!("loads[{i}]"), l)?;
+            }
         }
         within("dfpa_deg", self.dfpa_deg, -90.0, 90.0)?;
         within("dspeed_m_s", self.dspeed_m_s, -1e4, 1e4)?;
@@ -130,6 +137,7 @@ impl TrialRecord {
             beta_factor: draws.beta_factor.clone(),
             vj_factor: draws.vj_factor.clone(),
             message: String::new(),
+            loads: Vec::new(),
         }
     }
 
@@ -140,6 +148,30 @@ impl TrialRecord {
             .map(|s| LatLon::from_deg(s[0], s[1]))
             .collect()
     }
+}
+
+/// Bounds of a record's entry loads: non-negative and below what any entry reaches (1e6 g,
+/// 1e9 Pa, 1e6 W/cm², 1e8 J/cm²); peak altitudes between −100 and 10000 km.
+fn check_loads(key: &str, l: &FlightLoads) -> Result<(), String> {
+    let bounds = [
+        ("peak_deceleration_g", l.peak_deceleration_g, 1e6),
+        ("peak_dynamic_pressure_pa", l.peak_dynamic_pressure_pa, 1e9),
+        ("peak_heat_rate_w_cm2", l.peak_heat_rate_w_cm2, 1e6),
+        ("heat_load_j_cm2", l.heat_load_j_cm2, 1e8),
+    ];
+    for (name, v, max) in bounds {
+        within(&format!("{key}.{name}"), v, 0.0, max)?;
+    }
+    let altitude = l.peak_deceleration_altitude_km;
+    if altitude.is_nan() {
+        return Ok(());
+    }
+    within(
+        &format!("{key}.peak_deceleration_altitude_km"),
+        altitude,
+        -100.0,
+        10_000.0,
+    )
 }
 
 /// The CSV header for `probes`.
@@ -158,6 +190,11 @@ pub fn csv_header(probes: &[String]) -> String {
         let _ = write!(h, ",vj_factor_{p}");
     }
     h.push_str(",message");
+    for p in probes {
+        for c in load_columns::headers(p) {
+            let _ = write!(h, ",{c}");
+        }
+    }
     h
 }
 
@@ -193,6 +230,12 @@ pub fn to_csv(probes: &[String], records: &[TrialRecord]) -> String {
         cells.extend(r.beta_factor.iter().map(|v| number_cell(*v)));
         cells.extend(r.vj_factor.iter().map(|v| number_cell(*v)));
         cells.push(format!("\"{}\"", r.message.replace('"', "'")));
+        for k in 0..probes.len() {
+            match r.loads.get(k) {
+                Some(l) => cells.extend(load_columns::values(l).map(number_cell)),
+                None => cells.extend(load_columns::LOAD_COLUMNS.map(|_| String::new())),
+            }
+        }
         s.push_str(&cells.join(","));
         s.push('\n');
     }

@@ -6,6 +6,7 @@ use marsnet_atmosphere::Atmosphere;
 use marsnet_atmosphere::dispersion::DispersionModel;
 use marsnet_dynamics::Vehicle;
 use marsnet_dynamics::body::SECONDS_PER_DAY;
+use marsnet_dynamics::loads::FlightLoads;
 use marsnet_dynamics::sphere::LatLon;
 use nalgebra::Vector3;
 use serde::Serialize;
@@ -161,8 +162,23 @@ impl McSetup {
         Ok(out.into_iter().map(|(_, c)| c).collect())
     }
 
-    /// Fly the network with these inputs; landing sites in probe order.
+    /// Fly the network with these inputs; landing sites in probe order (entry loads not
+    /// measured).
     pub fn fly(&self, draws: &Draws) -> Result<Vec<LatLon>, TrialFailure> {
+        let landed = self.fly_with(draws, false)?;
+        Ok(landed.into_iter().map(|(s, _)| s).collect())
+    }
+
+    /// Fly the network with these inputs; landing sites and entry loads in probe order.
+    pub fn fly_loaded(&self, draws: &Draws) -> Result<Vec<(LatLon, FlightLoads)>, TrialFailure> {
+        self.fly_with(draws, true)
+    }
+
+    fn fly_with(
+        &self,
+        draws: &Draws,
+        measure_loads: bool,
+    ) -> Result<Vec<(LatLon, FlightLoads)>, TrialFailure> {
         let m = &self.models;
         let atmosphere = self
             .atmosphere(&draws.atmosphere)
@@ -175,12 +191,16 @@ impl McSetup {
             atmosphere,
             nominal_table: None,
             probe: m.probe,
+            probe_heating: m.probe_heating,
             backprop: m.backprop,
             entry,
             tolerances: m.tolerances,
             max_flight_s: m.max_flight_s,
         };
-        let d = Delivery::new(&trial_models);
+        let d = match measure_loads {
+            true => Delivery::new(&trial_models),
+            false => Delivery::new(&trial_models).without_loads(),
+        };
         let vj_rtn = |k: usize| Vector3::from(self.probes[k].vj_rtn_m_s) * draws.vj_factor[k];
         let carriers = self.carriers(&d, &vj_rtn).map_err(TrialFailure::Failed)?;
         let mut sites = Vec::with_capacity(self.probes.len());
@@ -194,7 +214,7 @@ impl McSetup {
                 .jettison_rtn(&carriers[p.pair], &vj_rtn(k))
                 .map_err(TrialFailure::Failed)?
             {
-                Outcome::Landed { site, .. } => sites.push(site),
+                Outcome::Landed { site, loads, .. } => sites.push((site, loads)),
                 Outcome::Missed { .. } => {
                     return Err(TrialFailure::Missed {
                         probe: p.name.clone(),
@@ -209,14 +229,14 @@ impl McSetup {
 /// Evaluate one trial into its record.
 pub fn trial_record(setup: &McSetup, nominal: &[LatLon], draws: &Draws, trial: u64) -> TrialRecord {
     let mut rec = TrialRecord::new(trial, draws);
-    match setup.fly(draws) {
+    match setup.fly_loaded(draws) {
         // Metrics from the sites as recorded (deg), so they are reproducible from trials.csv
         // and an undispersed trial matches the nominal network bit for bit.
-        Ok(sites) => match network_errors(
+        Ok(landed) => match network_errors(
             nominal,
-            &sites
+            &landed
                 .iter()
-                .map(|s| LatLon::from_deg(s.lat_deg(), s.lon_deg()))
+                .map(|(s, _)| LatLon::from_deg(s.lat_deg(), s.lon_deg()))
                 .collect::<Vec<_>>(),
             setup.models.body.radius_m,
         ) {
@@ -226,7 +246,11 @@ pub fn trial_record(setup: &McSetup, nominal: &[LatLon], draws: &Draws, trial: u
                 rec.min_separation_km = e.min_separation_m / 1000.0;
                 rec.max_separation_km = e.max_separation_m / 1000.0;
                 rec.avg_separation_km = e.avg_separation_m / 1000.0;
-                rec.sites_deg = sites.iter().map(|s| [s.lat_deg(), s.lon_deg()]).collect();
+                rec.sites_deg = landed
+                    .iter()
+                    .map(|(s, _)| [s.lat_deg(), s.lon_deg()])
+                    .collect();
+                rec.loads = landed.iter().map(|(_, l)| *l).collect();
             }
             None => {
                 rec.status = TrialStatus::Failed;

@@ -59,8 +59,8 @@ impl McDesign {
         let setup =
             McSetup::new(models, &network, &sc.mc).map_err(analysis("setting up the trials"))?;
         let probes: Vec<String> = setup.probes.iter().map(|p| p.name.clone()).collect();
-        let nominal_sites = setup
-            .fly(&Draws::nominal(probes.len()))
+        let nominal_flights = setup
+            .fly_loaded(&Draws::nominal(probes.len()))
             .map_err(|f| match f {
                 TrialFailure::Missed { probe } => TargetError::Missed {
                     what: format!("nominal network probe {probe}"),
@@ -71,11 +71,12 @@ impl McDesign {
             .map_err(analysis("flying the nominal network"))?;
         let nominal: Vec<NominalSite> = probes
             .iter()
-            .zip(&nominal_sites)
-            .map(|(p, s)| NominalSite {
+            .zip(&nominal_flights)
+            .map(|(p, (s, loads))| NominalSite {
                 probe: p.clone(),
                 lat_deg: s.lat_deg(),
                 lon_deg: s.lon_deg(),
+                loads: *loads,
             })
             .collect();
         // The metrics compare against the nominal sites as recorded (deg).
@@ -167,7 +168,7 @@ impl Study for Mc {
     }
 
     fn report(&self, sc: &TargetScenario, results: &TargetMcResults) -> String {
-        tables::mc::text(results, sc.mc.seed)
+        tables::mc::text(results, sc.mc.seed, sc.probe.nose_radius_m)
     }
 
     fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {

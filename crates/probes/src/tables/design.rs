@@ -7,6 +7,16 @@ use marsnet_output::{CsvTable, TextTable};
 
 use crate::design::Refined;
 use crate::design_report::{DesignReport, DesignSummary, LinearityAt};
+use crate::tables::loads;
+
+/// `header` followed by the load columns of each tag in `tags` (`plus`, `minus`, or `""`).
+fn with_load_columns<const N: usize>(header: [&str; N], tags: &[&str]) -> Vec<String> {
+    let mut h: Vec<String> = header.map(String::from).into();
+    for tag in tags {
+        h.extend(loads::headers(tag));
+    }
+    h
+}
 
 /// Table 2 and the notes (central site, Newton refinement, Figs. 3 and 4), as printed on
 /// stdout.
@@ -112,27 +122,30 @@ fn notes(r: &DesignSummary) -> String {
 
 /// `table2.csv`.
 pub fn table2_csv(r: &DesignReport) -> CsvTable {
-    let mut t = CsvTable::new([
-        "pair",
-        "downrange_km",
-        "crossrange_km",
-        "vj_hat_r",
-        "vj_hat_theta",
-        "vj_hat_h",
-        "jettison_days",
-        "vj_m_s",
-        "error_plus_km",
-        "error_minus_km",
-        "refined_vj_plus_m_s",
-        "refined_vj_minus_m_s",
-        "refined_error_plus_m",
-        "refined_error_minus_m",
-    ]);
+    let mut t = CsvTable::new(with_load_columns(
+        [
+            "pair",
+            "downrange_km",
+            "crossrange_km",
+            "vj_hat_r",
+            "vj_hat_theta",
+            "vj_hat_h",
+            "jettison_days",
+            "vj_m_s",
+            "error_plus_km",
+            "error_minus_km",
+            "refined_vj_plus_m_s",
+            "refined_vj_minus_m_s",
+            "refined_error_plus_m",
+            "refined_error_minus_m",
+        ],
+        &["plus", "minus"],
+    ));
     for p in &r.network.pairs {
         let rf = |k: usize, f: fn(&Refined) -> f64| {
             p.probes[k].refined.as_ref().map(f).unwrap_or(f64::NAN)
         };
-        t.push(vec![
+        let mut cells: Vec<marsnet_output::csv::Cell> = vec![
             p.name.as_str().into(),
             p.downrange_km.into(),
             p.crossrange_km.into(),
@@ -147,30 +160,36 @@ pub fn table2_csv(r: &DesignReport) -> CsvTable {
             rf(1, |x| x.vj_m_s).into(),
             rf(0, |x| x.error_m).into(),
             rf(1, |x| x.error_m).into(),
-        ]);
+        ];
+        cells.extend(loads::cells(&p.probes[0].loads));
+        cells.extend(loads::cells(&p.probes[1].loads));
+        t.push(cells);
     }
     t
 }
 
 /// `fig3_demo.csv`.
 pub fn demo_csv(r: &DesignReport) -> CsvTable {
-    let mut t = CsvTable::new([
-        "heading_deg",
-        "offset_angle_deg",
-        "target_dlon_deg",
-        "target_dlat_deg",
-        "achieved_dlon_deg",
-        "achieved_dlat_deg",
-        "error_km",
-        "error_downrange_km",
-        "error_crossrange_km",
-        "vj_m_s",
-        "vj_r_m_s",
-        "vj_theta_m_s",
-        "vj_h_m_s",
-    ]);
+    let mut t = CsvTable::new(with_load_columns(
+        [
+            "heading_deg",
+            "offset_angle_deg",
+            "target_dlon_deg",
+            "target_dlat_deg",
+            "achieved_dlon_deg",
+            "achieved_dlat_deg",
+            "error_km",
+            "error_downrange_km",
+            "error_crossrange_km",
+            "vj_m_s",
+            "vj_r_m_s",
+            "vj_theta_m_s",
+            "vj_h_m_s",
+        ],
+        &[""],
+    ));
     for c in &r.demo.cases {
-        t.push(vec![
+        let mut cells: Vec<marsnet_output::csv::Cell> = vec![
             c.heading_deg.into(),
             c.offset_angle_deg.into(),
             c.target_offset_deg[0].into(),
@@ -184,24 +203,29 @@ pub fn demo_csv(r: &DesignReport) -> CsvTable {
             c.vj_rtn_m_s[0].into(),
             c.vj_rtn_m_s[1].into(),
             c.vj_rtn_m_s[2].into(),
-        ]);
+        ];
+        cells.extend(loads::cells(&c.loads));
+        t.push(cells);
     }
     t
 }
 
 /// `fig4_linearity.csv`.
 pub fn linearity_csv(r: &DesignReport) -> CsvTable {
-    let mut t = CsvTable::new([
-        "direction",
-        "offset_deg",
-        "error_deg",
-        "error_km",
-        "vj_m_s",
-        "missed",
-        "skips",
-    ]);
+    let mut t = CsvTable::new(with_load_columns(
+        [
+            "direction",
+            "offset_deg",
+            "error_deg",
+            "error_km",
+            "vj_m_s",
+            "missed",
+            "skips",
+        ],
+        &[""],
+    ));
     for l in &r.linearity {
-        t.push(vec![
+        let mut cells: Vec<marsnet_output::csv::Cell> = vec![
             l.direction.into(),
             l.offset_deg.into(),
             l.error_deg.into(),
@@ -209,7 +233,9 @@ pub fn linearity_csv(r: &DesignReport) -> CsvTable {
             l.vj_m_s.into(),
             l.missed.into(),
             (l.skips as i64).into(),
-        ]);
+        ];
+        cells.extend(loads::cells(&l.loads));
+        t.push(cells);
     }
     t
 }

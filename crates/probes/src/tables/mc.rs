@@ -7,9 +7,11 @@ use marsnet_stats::Summary;
 use crate::mc::decompose::Decomposition;
 use crate::mc::record::{TrialRecord, to_csv};
 use crate::mc::results::{NominalSite, TargetMcResults};
+use crate::tables::loads;
 
-/// Table 4 (and the decomposition, when run), as printed on stdout.
-pub fn text(results: &TargetMcResults, seed: u64) -> String {
+/// Table 4, the entry-load statistics (probes of nose radius `nose_radius_m`) and the
+/// decomposition, when run, as printed on stdout.
+pub fn text(results: &TargetMcResults, seed: u64, nose_radius_m: f64) -> String {
     let r = &results.stats;
     let c = &r.counts;
     let mut t = TextTable::new(
@@ -50,6 +52,9 @@ pub fn text(results: &TargetMcResults, seed: u64) -> String {
             "worst shape: trial {} with shape error {:.3} km, center error {:.3} km\n",
             w.trial, w.shape_error_km, w.center_error_km
         ));
+    }
+    if let Some(l) = &r.loads {
+        s.push_str(&loads::stats_text(l, nose_radius_m));
     }
     if let Some(d) = &results.decomposition {
         s.push_str(&decomposition_text(d));
@@ -115,13 +120,12 @@ pub fn trials_csv(probes: &[String], records: &[TrialRecord]) -> String {
 
 /// `nominal_network.csv`.
 pub fn nominal_csv(nominal: &[NominalSite]) -> CsvTable {
-    let mut t = CsvTable::new(["probe", "lat_deg", "lon_deg"]);
+    let header = ["probe", "lat_deg", "lon_deg"].map(String::from);
+    let mut t = CsvTable::new(header.into_iter().chain(loads::headers("")));
     for s in nominal {
-        t.push(vec![
-            s.probe.as_str().into(),
-            s.lat_deg.into(),
-            s.lon_deg.into(),
-        ]);
+        let mut cells = vec![s.probe.as_str().into(), s.lat_deg.into(), s.lon_deg.into()];
+        cells.extend(loads::cells(&s.loads));
+        t.push(cells);
     }
     t
 }

@@ -4,6 +4,7 @@ use marsnet_output::csv::Cell;
 use marsnet_output::{CsvTable, TextTable};
 
 use crate::sweep::{SweepResult, SweepSummary};
+use crate::tables::loads;
 
 /// Table 1 and the central landing site, as printed on stdout.
 pub fn text(r: &SweepSummary) -> String {
@@ -60,26 +61,30 @@ pub fn table1_csv(r: &SweepResult) -> CsvTable {
 
 /// `landing_sites.csv`: the central site (speed 0, no separation time) and every case's sites.
 pub fn sites_csv(r: &SweepResult) -> CsvTable {
-    let mut t = CsvTable::new([
+    let header = [
         "vj_cm_s",
         "separation_days",
         "probe",
         "lat_deg",
         "lon_deg",
         "impact_s",
-    ]);
+    ]
+    .map(String::from);
+    let mut t = CsvTable::new(header.into_iter().chain(loads::headers("")));
     let n = &r.nominal;
-    t.push(vec![
+    let mut cells: Vec<Cell> = vec![
         0.0.into(),
         f64::NAN.into(),
         n.probe.as_str().into(),
         n.lat_deg.into(),
         n.lon_deg.into(),
         n.impact_s.into(),
-    ]);
+    ];
+    cells.extend(loads::cells(&n.loads));
+    t.push(cells);
     for row in &r.rows {
         for s in &row.sites {
-            let cells: Vec<Cell> = vec![
+            let mut cells: Vec<Cell> = vec![
                 row.case.vj_cm_s.into(),
                 row.case.separation_days.into(),
                 s.probe.as_str().into(),
@@ -87,6 +92,7 @@ pub fn sites_csv(r: &SweepResult) -> CsvTable {
                 s.lon_deg.into(),
                 s.impact_s.into(),
             ];
+            cells.extend(loads::cells(&s.loads));
             t.push(cells);
         }
     }

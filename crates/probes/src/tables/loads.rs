@@ -1,0 +1,104 @@
+//! The entry-load columns every per-flight CSV appends ([`FlightLoads`], units in the names),
+//! and the per-flight loads statistics table of `target mc`.
+
+use marsnet_dynamics::loads::FlightLoads;
+use marsnet_output::TextTable;
+use marsnet_output::csv::Cell;
+use marsnet_stats::Summary;
+
+use crate::mc::results::LoadsStats;
+
+/// The load columns as (quantity, unit), in [`FlightLoads`] field order; a column is named
+/// `quantity_unit` (the `summary.json` key), or `quantity_tag_unit` for a tagged flight.
+pub const LOAD_COLUMNS: [(&str, &str); 8] = [
+    ("peak_deceleration", "g"),
+    ("peak_deceleration_time", "s"),
+    ("peak_deceleration_altitude", "km"),
+    ("peak_dynamic_pressure", "pa"),
+    ("peak_dynamic_pressure_time", "s"),
+    ("peak_heat_rate", "w_cm2"),
+    ("peak_heat_rate_time", "s"),
+    ("heat_load", "j_cm2"),
+];
+
+/// The values of `l` in [`LOAD_COLUMNS`] order.
+pub fn values(l: &FlightLoads) -> [f64; 8] {
+    [
+        l.peak_deceleration_g,
+        l.peak_deceleration_time_s,
+        l.peak_deceleration_altitude_km,
+        l.peak_dynamic_pressure_pa,
+        l.peak_dynamic_pressure_time_s,
+        l.peak_heat_rate_w_cm2,
+        l.peak_heat_rate_time_s,
+        l.heat_load_j_cm2,
+    ]
+}
+
+/// The load columns' names with `tag` before each unit (`peak_deceleration_plus_g` for tag
+/// `plus`; an empty tag gives the `summary.json` keys).
+pub fn headers(tag: &str) -> Vec<String> {
+    LOAD_COLUMNS
+        .iter()
+        .map(|(name, unit)| match tag {
+            "" => format!("{name}_{unit}"),
+            _ => format!("{name}_{tag}_{unit}"),
+        })
+        .collect()
+}
+
+/// The cells of `l` in [`LOAD_COLUMNS`] order (NaN, an empty cell, for a missed flight).
+pub fn cells(l: &FlightLoads) -> Vec<Cell> {
+    values(l).into_iter().map(Cell::from).collect()
+}
+
+/// The loads statistics of `target mc` (mean, p99, max over every probe flight of the trials
+/// whose probes all landed).
+/// `nose_radius_m`: the probes' Sutton–Graves nose radius, shown in the title.
+pub fn stats_text(s: &LoadsStats, nose_radius_m: f64) -> String {
+    let mut t = TextTable::new(
+        format!(
+            "Entry loads per probe flight: {} flights, Sutton-Graves nose radius {nose_radius_m} m",
+            s.flights
+        ),
+        ["load", "mean", "p99", "max"],
+    );
+    let rows: [(&Summary, &str, usize); 5] = [
+        (&s.peak_deceleration_g, "peak deceleration, g", 2),
+        (
+            &s.peak_deceleration_altitude_km,
+            "altitude of peak deceleration, km",
+            2,
+        ),
+        (&s.peak_dynamic_pressure_pa, "peak dynamic pressure, Pa", 1),
+        (&s.peak_heat_rate_w_cm2, "peak heat rate, W/cm2", 3),
+        (&s.heat_load_j_cm2, "heat load, J/cm2", 2),
+    ];
+    for (v, label, d) in rows {
+        t.push([
+            label.to_string(),
+            format!("{:.d$}", v.mean),
+            format!("{:.d$}", v.p99),
+            format!("{:.d$}", v.max),
+        ]);
+    }
+    t.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The CSV columns are the `summary.json` keys, in the same order.
+    #[test]
+    fn columns_are_the_summary_keys() {
+        let json = serde_json::to_value(FlightLoads::UNAVAILABLE).expect("serializes");
+        let keys: Vec<String> = json.as_object().expect("object").keys().cloned().collect();
+        let mut sorted_headers = headers("");
+        sorted_headers.sort();
+        let mut sorted_keys = keys.clone();
+        sorted_keys.sort();
+        assert_eq!(sorted_headers, sorted_keys);
+        assert_eq!(headers("A")[5], "peak_heat_rate_A_w_cm2");
+    }
+}
