@@ -14,8 +14,10 @@ BEGIN, END = "<!-- validation:begin -->", "<!-- validation:end -->"
 
 
 def key(row):
+    # test | case | truth | expected | got | tolerance: the case may itself hold "|" (sin|γ|),
+    # so it is everything between the first cell and the last four.
     cells = [c.strip() for c in row.strip().strip("|").split("|")]
-    return cells[0], cells[1]
+    return cells[0], "|".join(cells[1:-4])
 
 
 def main():

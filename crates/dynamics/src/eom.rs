@@ -33,6 +33,8 @@
 //! checked against the Cartesian form by a validation test. The spherical form is singular at
 //! the poles (cos φ = 0) and for vertical flight (cos γ = 0).
 
+use std::cell::Cell;
+
 use marsnet_atmosphere::{Atmosphere, AtmosphereError};
 use nalgebra::{Vector3, Vector6};
 
@@ -74,19 +76,38 @@ impl CartesianEom<'_> {
         r: &Vector3<f64>,
         v: &Vector3<f64>,
     ) -> Result<Vector3<f64>, EomError> {
+        self.aero_with_conditions(r, v).map(|(a, _)| a)
+    }
+
+    /// [`Self::aero_acceleration`] and the flight conditions it was computed from. Always
+    /// inlined: both right-hand sides are built on it, and an out-of-line call would return
+    /// the conditions through memory on every evaluation.
+    #[inline(always)]
+    pub fn aero_with_conditions(
+        &self,
+        r: &Vector3<f64>,
+        v: &Vector3<f64>,
+    ) -> Result<(Vector3<f64>, Conditions), EomError> {
         let altitude_m = r.norm() - self.body.radius_m;
         let rho = self
             .atmosphere
             .density_kg_m3(altitude_m)
             .map_err(|source| EomError::Atmosphere { altitude_m, source })?;
+        let mut conditions = Conditions {
+            altitude_m,
+            rho_kg_m3: rho,
+            speed_m_s: 0.0,
+            lift_applied: false,
+        };
         if rho == 0.0 {
-            return Ok(Vector3::zeros());
+            return Ok((Vector3::zeros(), conditions));
         }
         let w = self.body.rotation_rate_rad_s();
         let v_rel = Vector3::new(v.x + w * r.y, v.y - w * r.x, v.z);
         let speed = v_rel.norm();
+        conditions.speed_m_s = speed;
         if speed == 0.0 {
-            return Ok(Vector3::zeros());
+            return Ok((Vector3::zeros(), conditions));
         }
         let drag = rho * speed * speed / (2.0 * self.vehicle.beta_kg_m2);
         let v_hat = v_rel / speed;
@@ -97,8 +118,68 @@ impl CartesianEom<'_> {
             let e_gamma = e_psi.cross(&v_hat);
             let (s, c) = self.vehicle.bank_rad.sin_cos();
             a += (e_gamma * c + e_psi * s) * (drag * self.vehicle.lift_to_drag);
+            conditions.lift_applied = true;
         }
-        Ok(a)
+        Ok((a, conditions))
+    }
+}
+
+/// The atmospheric flight conditions of one evaluation of the aerodynamic acceleration.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Conditions {
+    /// Altitude above the reference sphere, m.
+    pub altitude_m: f64,
+    /// Density, kg/m³ (0 in vacuum).
+    pub rho_kg_m3: f64,
+    /// Atmosphere-relative speed |v − ω × r|, m/s (0 where the density is 0: not computed).
+    pub speed_m_s: f64,
+    /// Whether lift was applied (L/D ≠ 0 and a defined lift direction): |a_aero| = D √(1 +
+    /// (L/D)²), else D.
+    pub lift_applied: bool,
+}
+
+/// [`CartesianEom`] that remembers the [`Conditions`] of its latest evaluation, for an
+/// integrator observer that measures loads without evaluating the atmosphere again (see
+/// [`crate::loads`]). Its derivatives are bit for bit those of the wrapped equations.
+///
+/// After an accepted step whose segment [`crate::integrator::DenseSegment::is_whole`], the
+/// latest evaluation of Dormand–Prince was at the segment's end (the FSAL stage), so
+/// [`Self::latest`] describes the end of the step the observer is shown. Not `Sync`: one
+/// per flight.
+#[derive(Debug)]
+pub struct RecordingEom<'e, 'a> {
+    /// The equations of motion.
+    pub eom: &'e CartesianEom<'a>,
+    latest: Cell<Conditions>,
+}
+
+impl<'e, 'a> RecordingEom<'e, 'a> {
+    /// Record the evaluations of `eom`.
+    pub fn new(eom: &'e CartesianEom<'a>) -> Self {
+        Self {
+            eom,
+            latest: Cell::new(Conditions::default()),
+        }
+    }
+
+    /// The conditions of the latest evaluation.
+    #[inline]
+    pub fn latest(&self) -> Conditions {
+        self.latest.get()
+    }
+}
+
+impl OdeSystem<6> for RecordingEom<'_, '_> {
+    type Error = EomError;
+
+    #[inline]
+    fn derivative(&self, _t: f64, y: &Vector6<f64>) -> Result<Vector6<f64>, EomError> {
+        let r = Vector3::new(y[0], y[1], y[2]);
+        let v = Vector3::new(y[3], y[4], y[5]);
+        let (aero, conditions) = self.eom.aero_with_conditions(&r, &v)?;
+        self.latest.set(conditions);
+        let a = gravity::acceleration(&self.eom.body, &r) + aero;
+        Ok(Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z))
     }
 }
 

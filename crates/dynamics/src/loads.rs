@@ -33,8 +33,17 @@
 //!
 //! [`LoadsMeter::observe`] takes each accepted step's [`DenseSegment`] (the 4th-order continuous
 //! extension of Dormand–Prince) and samples the loads at the step's end (the start is the
-//! previous step's end, reused): one dense evaluation and one density lookup per step, nothing
-//! allocated. Steps with zero density at both ends are skipped: between two periapsis events a
+//! previous step's end, reused). [`LoadsMeter::observe_recorded`] is the fast path: the flight
+//! is integrated with [`RecordingEom`], which keeps the flight conditions (altitude, ρ, V,
+//! whether lift acted) of its latest evaluation; after a whole accepted step that evaluation
+//! was the FSAL stage at the step's end, so the end sample costs a few multiplications and
+//! no atmosphere lookup (measured on `target mc`, one thread, against the binary without loads: +7.1 % instructions per
+//! trial under callgrind, +3.7 % user time, the median of six paired runs of 2000 trials; the
+//! plain path cost +15 % per flight).
+//! The plain path evaluates the dense output and the density at the step end. Either way the
+//! first sample of an integration and the end of a step cut by a terminal event are evaluated
+//! directly. Nothing is allocated per step.
+//! Steps with zero density at both ends are skipped: between two periapsis events a
 //! step's radius is monotonic, so a step whose both ends are above a zero-density top is
 //! entirely in vacuum.
 //!
@@ -55,9 +64,6 @@
 //!   decelerating) is found there. With one vehicle the deceleration is q·√(1 + (L/D)²)/(β g0),
 //!   so it peaks with q and shares its refinement; once a second vehicle flies (a phase
 //!   change) it is tracked on its own.
-//! * **Cost** (callgrind, default probe E−1 day to impact, 272 steps): 1.06 M instructions per
-//!   flight against 0.92 M without the meter (+15 %): the density lookup per step, the dense
-//!   coefficients the integrator builds only for an observer, and the bookkeeping.
 //!
 //! A flight may be made of several integrations (a skip, parachute phases with another
 //! vehicle): pass each integration's segments with the equations of motion that flew them.
@@ -66,8 +72,10 @@
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
-use crate::eom::{CartesianEom, EomError};
+use crate::eom::{CartesianEom, Conditions, EomError, RecordingEom};
+use crate::frames::CartesianState;
 use crate::integrator::DenseSegment;
+use crate::trajectory::{Landing, Tolerances, TrajectoryError, fly_system_to_surface};
 use crate::vehicle::Vehicle;
 
 /// Standard gravity g0, m/s² (the unit of deceleration loads).
@@ -129,6 +137,20 @@ pub struct LoadSample {
     pub heat_rate_w_m2: f64,
 }
 
+impl LoadSample {
+    /// No load: zero density at time `t_s` and altitude `altitude_m`.
+    fn vacuum(t_s: f64, altitude_m: f64) -> Self {
+        Self {
+            t_s,
+            altitude_m,
+            rho_kg_m3: 0.0,
+            deceleration_g: 0.0,
+            dynamic_pressure_pa: 0.0,
+            heat_rate_w_m2: 0.0,
+        }
+    }
+}
+
 /// The loads at time `t_s` and inertial state `y` of a flight with equations `eom`.
 ///
 /// # Errors
@@ -158,20 +180,11 @@ fn sample_boxed(
         .density_kg_m3(altitude_m)
         .map_err(|source| Box::new(EomError::Atmosphere { altitude_m, source }))?;
     if rho == 0.0 {
-        return Ok(LoadSample {
-            t_s,
-            altitude_m,
-            rho_kg_m3: 0.0,
-            deceleration_g: 0.0,
-            dynamic_pressure_pa: 0.0,
-            heat_rate_w_m2: 0.0,
-        });
+        return Ok(LoadSample::vacuum(t_s, altitude_m));
     }
-    let w = eom.body.rotation_rate_rad_s();
-    let v_rel = Vector3::new(y[3] + w * y[1], y[4] - w * y[0], y[5]);
+    let v_rel = relative_velocity(eom, y);
     let speed2 = v_rel.norm_squared();
     let q = 0.5 * rho * speed2;
-    let speed = speed2.sqrt();
     Ok(LoadSample {
         t_s,
         altitude_m,
@@ -179,8 +192,45 @@ fn sample_boxed(
         deceleration_g: q / eom.vehicle.beta_kg_m2 * lift_factor(&eom.vehicle, &v_rel, &r)
             / STANDARD_GRAVITY_M_S2,
         dynamic_pressure_pa: q,
-        heat_rate_w_m2: heating.heat_rate_w_m2(rho, speed),
+        heat_rate_w_m2: heating.heat_rate_w_m2(rho, speed2.sqrt()),
     })
+}
+
+/// The loads at time `t_s` from the flight conditions `c` of an evaluation of the equations
+/// `eom` ([`RecordingEom::latest`]): the same formulas as [`sample`], no atmosphere lookup.
+#[inline]
+fn sample_from_conditions(
+    eom: &CartesianEom<'_>,
+    heating: &Heating,
+    t_s: f64,
+    c: &Conditions,
+) -> LoadSample {
+    if c.rho_kg_m3 == 0.0 {
+        return LoadSample::vacuum(t_s, c.altitude_m);
+    }
+    let v = c.speed_m_s;
+    let q = 0.5 * c.rho_kg_m3 * (v * v);
+    let lift = if c.lift_applied {
+        let ld = eom.vehicle.lift_to_drag;
+        (1.0 + ld * ld).sqrt()
+    } else {
+        1.0
+    };
+    LoadSample {
+        t_s,
+        altitude_m: c.altitude_m,
+        rho_kg_m3: c.rho_kg_m3,
+        deceleration_g: q / eom.vehicle.beta_kg_m2 * lift / STANDARD_GRAVITY_M_S2,
+        dynamic_pressure_pa: q,
+        heat_rate_w_m2: heating.heat_rate_w_m2(c.rho_kg_m3, v),
+    }
+}
+
+/// The atmosphere-relative velocity v − ω × r of state `y` (co-rotating atmosphere).
+#[inline]
+fn relative_velocity(eom: &CartesianEom<'_>, y: &Vector6<f64>) -> Vector3<f64> {
+    let w = eom.body.rotation_rate_rad_s();
+    Vector3::new(y[3] + w * y[1], y[4] - w * y[0], y[5])
 }
 
 /// |a_aero| / D: √(1 + (L/D)²) when the equations of motion apply lift (L/D ≠ 0 and a defined
@@ -420,13 +470,15 @@ impl HeatLoad {
         match self.pending.take() {
             Some((t0, f0, tp, _)) if tp == t1 => {
                 let (h0, h1) = (t1 - t0, t2 - t1);
-                let r = h1 / h0;
-                if (0.5..=2.0).contains(&r) {
-                    let w = (h0 + h1) / 6.0;
-                    self.total_j_m2 += w
-                        * ((2.0 - r) * f0
-                            + (h0 + h1).powi(2) / (h0 * h1) * f1
-                            + (2.0 - 1.0 / r) * f2);
+                // h1/h0 = p/h0² and h0/h1 = p/h1² both in (0, 2], without a division (either
+                // direction of integration).
+                let p = h0 * h1;
+                if p > 0.0 && p <= 2.0 * h0 * h0 && p <= 2.0 * h1 * h1 {
+                    // (h0 + h1)/6 · [(2 − h1/h0) f0 + (h0 + h1)²/(h0 h1) f1 + (2 − h0/h1) f2],
+                    // over the common denominator h0 h1.
+                    let sum = h0 + h1;
+                    self.total_j_m2 += sum / (6.0 * p)
+                        * ((2.0 * h0 - h1) * h1 * f0 + sum * sum * f1 + (2.0 * h1 - h0) * h0 * f2);
                 } else {
                     self.total_j_m2 += 0.5 * h0 * (f0 + f1);
                     self.pending = Some((t1, f1, t2, f2));
@@ -462,7 +514,8 @@ pub struct LoadsMeter<'a> {
     /// The first sampling error; later steps are ignored and [`LoadsMeter::finish`] returns it.
     error: Option<Box<EomError>>,
     /// The last step's end sample and the vehicle that flew it.
-    last: Option<(LoadSample, Vehicle)>,
+    last: Option<LoadSample>,
+    last_vehicle: Option<Vehicle>,
     /// The last step, when it was in the atmosphere.
     prev: Option<Piece<'a>>,
     heat: HeatLoad,
@@ -483,6 +536,7 @@ impl<'a> LoadsMeter<'a> {
             heating,
             error: None,
             last: None,
+            last_vehicle: None,
             prev: None,
             heat: HeatLoad::default(),
             peaks: [
@@ -500,30 +554,53 @@ impl<'a> LoadsMeter<'a> {
     /// is kept for [`LoadsMeter::finish`].
     pub fn observe(&mut self, eom: &CartesianEom<'a>, seg: &DenseSegment<6>) {
         if self.error.is_none()
-            && let Err(e) = self.take(eom, seg)
+            && let Err(e) = self.take(eom, seg, None)
         {
             self.error = Some(e);
         }
     }
 
-    fn take(&mut self, eom: &CartesianEom<'a>, seg: &DenseSegment<6>) -> Result<(), Box<EomError>> {
+    /// [`Self::observe`] for a step flown by `rec` (the faster path: the step's end sample
+    /// comes from the conditions `rec` recorded at the end of a whole step, see the module
+    /// docs).
+    pub fn observe_recorded(&mut self, rec: &RecordingEom<'_, 'a>, seg: &DenseSegment<6>) {
+        let end = seg.is_whole().then(|| rec.latest());
+        if self.error.is_none()
+            && let Err(e) = self.take(rec.eom, seg, end)
+        {
+            self.error = Some(e);
+        }
+    }
+
+    fn take(
+        &mut self,
+        eom: &CartesianEom<'a>,
+        seg: &DenseSegment<6>,
+        end: Option<Conditions>,
+    ) -> Result<(), Box<EomError>> {
         let (t0, t1) = (seg.t_start(), seg.t_end());
         if t1 == t0 {
             return Ok(());
         }
-        let continues = self
-            .last
-            .is_some_and(|(s, v)| s.t_s == t0 && v == eom.vehicle);
-        let s0 = match self.last {
-            Some((s, _)) if continues => s,
-            _ => {
+        let continued = match self.last {
+            Some(s) if s.t_s == t0 && self.last_vehicle == Some(eom.vehicle) => Some(s),
+            _ => None,
+        };
+        let continues = continued.is_some();
+        let s0 = match continued {
+            Some(s) => s,
+            None => {
                 self.heat.close();
+                self.note_vehicle(&eom.vehicle);
+                self.last_vehicle = Some(eom.vehicle);
                 sample_boxed(eom, &self.heating, t0, &seg.y_start())?
             }
         };
-        self.note_vehicle(&eom.vehicle);
-        let s1 = sample_boxed(eom, &self.heating, t1, &seg.y_end())?;
-        self.last = Some((s1, eom.vehicle));
+        let s1 = match end {
+            Some(c) => sample_from_conditions(eom, &self.heating, t1, &c),
+            None => sample_boxed(eom, &self.heating, t1, &seg.y_end())?,
+        };
+        self.last = Some(s1);
         if s0.rho_kg_m3 == 0.0 && s1.rho_kg_m3 == 0.0 {
             self.heat.close();
             let prev = self.prev.take();
@@ -531,8 +608,13 @@ impl<'a> LoadsMeter<'a> {
             return Ok(());
         }
         self.heat.push(&s0, &s1);
-        let current = Current { seg, eom };
         let first = if self.many_vehicles { 0 } else { 1 };
+        // Most steps: the flight continues, no peak is rising (no step kept) and none is
+        // beaten; then Peak::step would change nothing.
+        if continues && self.prev.is_none() && !self.peaks[first..].iter().any(|p| p.beats(&s1)) {
+            return Ok(());
+        }
+        let current = Current { seg, eom };
         for p in &mut self.peaks[first..] {
             p.step(self.prev.as_ref(), &current, &s0, &s1, continues);
         }
@@ -602,6 +684,24 @@ impl<'a> LoadsMeter<'a> {
     }
 }
 
+/// [`fly_to_surface_with`](crate::trajectory::fly_to_surface_with) measuring the flight's entry loads with `meter` (the fast path of
+/// [`LoadsMeter::observe_recorded`]: the equations record their flight conditions, so the
+/// meter evaluates no atmosphere of its own). The trajectory is bit for bit that of
+/// [`fly_to_surface_with`](crate::trajectory::fly_to_surface_with).
+pub fn fly_to_surface_metered<'a>(
+    eom: &CartesianEom<'a>,
+    t0_s: f64,
+    x0: CartesianState,
+    t_limit_s: f64,
+    tol: &Tolerances,
+    meter: &mut LoadsMeter<'a>,
+) -> Result<Landing, TrajectoryError> {
+    let rec = RecordingEom::new(eom);
+    fly_system_to_surface(&rec, eom, t0_s, x0, t_limit_s, tol, |seg| {
+        meter.observe_recorded(&rec, seg)
+    })
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -653,6 +753,62 @@ mod tests {
             let a = e.aero_acceleration(&r, &v).unwrap().norm() / STANDARD_GRAVITY_M_S2;
             println!("L/D {ld}: expected {a} g, got {} g", s.deceleration_g);
             assert!((s.deceleration_g - a).abs() <= 1e-12 * a);
+        }
+    }
+
+    /// The recorded path (conditions of the equations' own FSAL evaluation) gives the loads
+    /// of the plain path (dense output and density at each step end), and flies the same
+    /// trajectory bit for bit; with lift (L/D 0.25) and without.
+    #[test]
+    fn recorded_conditions_give_the_loads_of_direct_sampling() {
+        let atm = Exponential::new(0.0158, 0.0, 11_100.0, Some(125_000.0)).unwrap();
+        for ld in [0.0, 0.25] {
+            let e = eom(&atm, ld);
+            let x0 = interface(&e.body);
+            let heating = Heating::mars(0.5);
+            let tol = Tolerances::default().options();
+            let mut plain = LoadsMeter::new(heating);
+            let a = integrate(&e, 0.0, x0, 300.0, &tol, &[], |s| plain.observe(&e, s)).unwrap();
+            let rec = RecordingEom::new(&e);
+            let mut recorded = LoadsMeter::new(heating);
+            let b = integrate(&rec, 0.0, x0, 300.0, &tol, &[], |s| {
+                recorded.observe_recorded(&rec, s)
+            })
+            .unwrap();
+            assert_eq!(a.y, b.y, "L/D {ld}: the recording changed the trajectory");
+            assert_eq!(a.steps_accepted, b.steps_accepted);
+            let (p, r) = (plain.finish().unwrap(), recorded.finish().unwrap());
+            let pairs = [
+                (
+                    "peak deceleration",
+                    p.peak_deceleration_g,
+                    r.peak_deceleration_g,
+                ),
+                (
+                    "peak q",
+                    p.peak_dynamic_pressure_pa,
+                    r.peak_dynamic_pressure_pa,
+                ),
+                (
+                    "peak heat rate",
+                    p.peak_heat_rate_w_cm2,
+                    r.peak_heat_rate_w_cm2,
+                ),
+                ("heat load", p.heat_load_j_cm2, r.heat_load_j_cm2),
+                (
+                    "peak q time",
+                    p.peak_dynamic_pressure_time_s,
+                    r.peak_dynamic_pressure_time_s,
+                ),
+            ];
+            for (what, expected, got) in pairs {
+                println!("L/D {ld} {what}: direct sampling {expected}, recorded {got}");
+                assert!(expected > 0.0);
+                assert!(
+                    ((got - expected) / expected).abs() <= 1e-12,
+                    "L/D {ld} {what}: expected {expected}, got {got}"
+                );
+            }
         }
     }
 

@@ -17,7 +17,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::eom::{CartesianEom, EomError};
 use crate::frames::CartesianState;
-use crate::integrator::{DenseSegment, Direction, Event, IntegrationError, Options, integrate};
+use crate::integrator::{
+    DenseSegment, Direction, Event, IntegrationError, OdeSystem, Options, integrate,
+};
 
 /// Integration tolerances as a scenario gives them (units in the names).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -139,6 +141,20 @@ pub fn fly_to_surface_with(
     tol: &Tolerances,
     observer: impl FnMut(&DenseSegment<6>),
 ) -> Result<Landing, TrajectoryError> {
+    fly_system_to_surface(eom, eom, t0_s, x0, t_limit_s, tol, observer)
+}
+
+/// The flight of [`fly_to_surface_with`], integrating `sys` (the equations `eom`, possibly
+/// wrapped).
+pub(crate) fn fly_system_to_surface<S: OdeSystem<6, Error = EomError>>(
+    sys: &S,
+    eom: &CartesianEom<'_>,
+    t0_s: f64,
+    x0: CartesianState,
+    t_limit_s: f64,
+    tol: &Tolerances,
+    observer: impl FnMut(&DenseSegment<6>),
+) -> Result<Landing, TrajectoryError> {
     let radius = eom.body.radius_m;
     let impact = move |_t: f64, y: &Vector6<f64>| Vector3::new(y[0], y[1], y[2]).norm() - radius;
     let periapsis = |_t: f64, y: &Vector6<f64>| y[0] * y[3] + y[1] * y[4] + y[2] * y[5];
@@ -159,7 +175,7 @@ pub fn fly_to_surface_with(
     let mut observer = observer;
     let (mut t, mut x, mut skips) = (t0_s, x0, 0u32);
     loop {
-        let sol = integrate(eom, t, x, t_limit_s, &tol.options(), &events, &mut observer)?;
+        let sol = integrate(sys, t, x, t_limit_s, &tol.options(), &events, &mut observer)?;
         match sol.terminated_by {
             Some(0) => {
                 return Ok(Landing::Impact {

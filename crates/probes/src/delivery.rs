@@ -16,7 +16,7 @@
 
 use marsnet_atmosphere::Vacuum;
 use marsnet_dynamics::frames::{CartesianState, inertial_to_fixed};
-use marsnet_dynamics::loads::{FlightLoads, LoadsMeter};
+use marsnet_dynamics::loads::{FlightLoads, LoadsMeter, fly_to_surface_metered};
 use marsnet_dynamics::sphere::LatLon;
 use marsnet_dynamics::trajectory::{Landing, Tolerances, fly_to_surface_with, propagate_to};
 use marsnet_dynamics::{CartesianEom, PlanetRelative, Rtn, Vehicle};
@@ -223,9 +223,7 @@ impl<'m> Delivery<'m> {
         let mut meter = self.measure_loads.then(|| LoadsMeter::new(m.probe_heating));
         let landing = match &mut meter {
             Some(meter) => {
-                fly_to_surface_with(&eom, t_s, state, t_limit, &self.tolerances, |seg| {
-                    meter.observe(&eom, seg)
-                })
+                fly_to_surface_metered(&eom, t_s, state, t_limit, &self.tolerances, meter)
             }
             None => fly_to_surface_with(&eom, t_s, state, t_limit, &self.tolerances, |_| {}),
         }

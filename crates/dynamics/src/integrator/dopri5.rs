@@ -122,6 +122,8 @@ pub struct DenseSegment<const N: usize> {
     /// End of validity: `t0 + h`, or the time of a terminal event inside the step.
     t1: f64,
     r: [SVector<f64, N>; 5],
+    /// False when a terminal event cut the step (`t1` before the step's end).
+    whole: bool,
 }
 
 impl<const N: usize> DenseSegment<N> {
@@ -143,6 +145,13 @@ impl<const N: usize> DenseSegment<N> {
     /// The state at the end of the step.
     pub fn y_end(&self) -> SVector<f64, N> {
         self.eval(self.t1)
+    }
+
+    /// Whether the segment ends where its step ends (no terminal event cut it). Then the last
+    /// right-hand-side evaluation before the observer saw the segment was at its end,
+    /// (t_end, y_end): the FSAL stage of Dormand–Prince, which the next step starts from.
+    pub fn is_whole(&self) -> bool {
+        self.whole
     }
 
     /// Interpolated state at `t` (4th order; meant for t inside the step, extrapolates outside).
@@ -452,6 +461,7 @@ where
                     ydiff - k7 * hs - bspl,
                     (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * hs,
                 ],
+                whole: true,
             };
             // Events over this step.
             let mut stop: Option<(usize, f64)> = None;
@@ -478,6 +488,7 @@ where
                     .sort_by(|a, b| ((a.t - b.t) * dir).total_cmp(&0.0));
                 let mut cut = seg;
                 cut.t1 = te; // the observer sees the step only up to the event
+                cut.whole = false;
                 if te != t {
                     observer(&cut);
                 }

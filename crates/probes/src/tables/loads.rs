@@ -1,12 +1,8 @@
-//! The entry-load columns every per-flight CSV appends ([`FlightLoads`], units in the names),
-//! and the per-flight loads statistics table of `target mc`.
+//! The entry-load columns every per-flight CSV appends ([`FlightLoads`], units in the names).
+//! (The loads statistics table of `target mc` is in [`crate::tables::mc`].)
 
 use marsnet_dynamics::loads::FlightLoads;
-use marsnet_output::TextTable;
 use marsnet_output::csv::Cell;
-use marsnet_stats::Summary;
-
-use crate::mc::results::LoadsStats;
 
 /// The load columns as (quantity, unit), in [`FlightLoads`] field order; a column is named
 /// `quantity_unit` (the `summary.json` key), or `quantity_tag_unit` for a tagged flight.
@@ -50,39 +46,6 @@ pub fn headers(tag: &str) -> Vec<String> {
 /// The cells of `l` in [`LOAD_COLUMNS`] order (NaN, an empty cell, for a missed flight).
 pub fn cells(l: &FlightLoads) -> Vec<Cell> {
     values(l).into_iter().map(Cell::from).collect()
-}
-
-/// The loads statistics of `target mc` (mean, p99, max over every probe flight of the trials
-/// whose probes all landed).
-/// `nose_radius_m`: the probes' Sutton–Graves nose radius, shown in the title.
-pub fn stats_text(s: &LoadsStats, nose_radius_m: f64) -> String {
-    let mut t = TextTable::new(
-        format!(
-            "Entry loads per probe flight: {} flights, Sutton-Graves nose radius {nose_radius_m} m",
-            s.flights
-        ),
-        ["load", "mean", "p99", "max"],
-    );
-    let rows: [(&Summary, &str, usize); 5] = [
-        (&s.peak_deceleration_g, "peak deceleration, g", 2),
-        (
-            &s.peak_deceleration_altitude_km,
-            "altitude of peak deceleration, km",
-            2,
-        ),
-        (&s.peak_dynamic_pressure_pa, "peak dynamic pressure, Pa", 1),
-        (&s.peak_heat_rate_w_cm2, "peak heat rate, W/cm2", 3),
-        (&s.heat_load_j_cm2, "heat load, J/cm2", 2),
-    ];
-    for (v, label, d) in rows {
-        t.push([
-            label.to_string(),
-            format!("{:.d$}", v.mean),
-            format!("{:.d$}", v.p99),
-            format!("{:.d$}", v.max),
-        ]);
-    }
-    t.to_string()
 }
 
 #[cfg(test)]

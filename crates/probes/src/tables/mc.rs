@@ -6,7 +6,7 @@ use marsnet_stats::Summary;
 
 use crate::mc::decompose::Decomposition;
 use crate::mc::record::{TrialRecord, to_csv};
-use crate::mc::results::{NominalSite, TargetMcResults};
+use crate::mc::results::{LoadsStats, NominalSite, TargetMcResults};
 use crate::tables::loads;
 
 /// Table 4, the entry-load statistics (probes of nose radius `nose_radius_m`) and the
@@ -54,7 +54,7 @@ pub fn text(results: &TargetMcResults, seed: u64, nose_radius_m: f64) -> String 
         ));
     }
     if let Some(l) = &r.loads {
-        s.push_str(&loads::stats_text(l, nose_radius_m));
+        s.push_str(&loads_stats_text(l, nose_radius_m));
     }
     if let Some(d) = &results.decomposition {
         s.push_str(&decomposition_text(d));
@@ -157,4 +157,37 @@ pub fn decomposition_csv(d: &Decomposition) -> CsvTable {
         ]);
     }
     t
+}
+
+/// The loads statistics of `target mc` (mean, p99, max over every probe flight of the trials
+/// whose probes all landed).
+/// `nose_radius_m`: the probes' Sutton–Graves nose radius, shown in the title.
+fn loads_stats_text(s: &LoadsStats, nose_radius_m: f64) -> String {
+    let mut t = TextTable::new(
+        format!(
+            "Entry loads per probe flight: {} flights, Sutton-Graves nose radius {nose_radius_m} m",
+            s.flights
+        ),
+        ["load", "mean", "p99", "max"],
+    );
+    let rows: [(&Summary, &str, usize); 5] = [
+        (&s.peak_deceleration_g, "peak deceleration, g", 2),
+        (
+            &s.peak_deceleration_altitude_km,
+            "altitude of peak deceleration, km",
+            2,
+        ),
+        (&s.peak_dynamic_pressure_pa, "peak dynamic pressure, Pa", 1),
+        (&s.peak_heat_rate_w_cm2, "peak heat rate, W/cm2", 3),
+        (&s.heat_load_j_cm2, "heat load, J/cm2", 2),
+    ];
+    for (v, label, d) in rows {
+        t.push([
+            label.to_string(),
+            format!("{:.d$}", v.mean),
+            format!("{:.d$}", v.p99),
+            format!("{:.d$}", v.max),
+        ]);
+    }
+    t.to_string()
 }
