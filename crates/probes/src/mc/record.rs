@@ -232,8 +232,8 @@ pub fn to_csv(probes: &[String], records: &[TrialRecord]) -> String {
         cells.push(format!("\"{}\"", r.message.replace('"', "'")));
         for k in 0..probes.len() {
             match r.loads.get(k) {
-                Some(l) => cells.extend(load_columns::values(l).map(number_cell)),
-                None => cells.extend(load_columns::LOAD_COLUMNS.map(|_| String::new())),
+                Some(l) => cells.extend(l.values().map(number_cell)),
+                None => cells.extend(FlightLoads::COLUMNS.map(|_| String::new())),
             }
         }
         s.push_str(&cells.join(","));

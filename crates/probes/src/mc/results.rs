@@ -5,7 +5,7 @@
 //! Computed from the per-trial records sorted by trial index only, so a merge of shards gives
 //! exactly the result of the unsharded run.
 
-use marsnet_dynamics::loads::FlightLoads;
+use marsnet_dynamics::loads::{FlightLoads, LoadsStats};
 use marsnet_stats::Summary;
 use serde::Serialize;
 
@@ -36,44 +36,6 @@ pub struct NominalSite {
     /// Entry loads of the nominal flight (keys beside the site).
     #[serde(flatten)]
     pub loads: FlightLoads,
-}
-
-/// Entry-load statistics over every probe flight of the trials whose probes all landed
-/// (flights pooled over probes and trials).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LoadsStats {
-    /// Probe flights summarised.
-    pub flights: usize,
-    /// Peak deceleration, Earth g.
-    pub peak_deceleration_g: Summary,
-    /// Altitude of the peak deceleration, km.
-    pub peak_deceleration_altitude_km: Summary,
-    /// Peak dynamic pressure, Pa.
-    pub peak_dynamic_pressure_pa: Summary,
-    /// Peak stagnation-point heat rate, W/cm².
-    pub peak_heat_rate_w_cm2: Summary,
-    /// Stagnation-point heat load, J/cm².
-    pub heat_load_j_cm2: Summary,
-}
-
-impl LoadsStats {
-    /// The statistics of the ok trials' flights (`None` without any, or with a non-finite
-    /// load).
-    fn of(ok: &[&TrialRecord]) -> Option<Self> {
-        let flights: Vec<&FlightLoads> = ok.iter().flat_map(|r| &r.loads).collect();
-        let stat = |f: fn(&FlightLoads) -> f64| -> Option<Summary> {
-            let v: Vec<f64> = flights.iter().map(|l| f(l)).collect();
-            Summary::from_values(&v).ok()
-        };
-        Some(Self {
-            flights: flights.len(),
-            peak_deceleration_g: stat(|l| l.peak_deceleration_g)?,
-            peak_deceleration_altitude_km: stat(|l| l.peak_deceleration_altitude_km)?,
-            peak_dynamic_pressure_pa: stat(|l| l.peak_dynamic_pressure_pa)?,
-            peak_heat_rate_w_cm2: stat(|l| l.peak_heat_rate_w_cm2)?,
-            heat_load_j_cm2: stat(|l| l.heat_load_j_cm2)?,
-        })
-    }
 }
 
 /// The worst-shape trial.
@@ -177,7 +139,7 @@ pub fn results(nominal: &[NominalSite], records: &[TrialRecord]) -> McResults {
             })
             .collect(),
         nominal_network: nominal.to_vec(),
-        loads: LoadsStats::of(&ok),
+        loads: LoadsStats::of(ok.iter().flat_map(|r| &r.loads)),
     }
 }
 

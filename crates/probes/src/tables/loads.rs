@@ -4,37 +4,10 @@
 use marsnet_dynamics::loads::FlightLoads;
 use marsnet_output::csv::Cell;
 
-/// The load columns as (quantity, unit), in [`FlightLoads`] field order; a column is named
-/// `quantity_unit` (the `summary.json` key), or `quantity_tag_unit` for a tagged flight.
-pub const LOAD_COLUMNS: [(&str, &str); 8] = [
-    ("peak_deceleration", "g"),
-    ("peak_deceleration_time", "s"),
-    ("peak_deceleration_altitude", "km"),
-    ("peak_dynamic_pressure", "pa"),
-    ("peak_dynamic_pressure_time", "s"),
-    ("peak_heat_rate", "w_cm2"),
-    ("peak_heat_rate_time", "s"),
-    ("heat_load", "j_cm2"),
-];
-
-/// The values of `l` in [`LOAD_COLUMNS`] order.
-pub fn values(l: &FlightLoads) -> [f64; 8] {
-    [
-        l.peak_deceleration_g,
-        l.peak_deceleration_time_s,
-        l.peak_deceleration_altitude_km,
-        l.peak_dynamic_pressure_pa,
-        l.peak_dynamic_pressure_time_s,
-        l.peak_heat_rate_w_cm2,
-        l.peak_heat_rate_time_s,
-        l.heat_load_j_cm2,
-    ]
-}
-
 /// The load columns' names with `tag` before each unit (`peak_deceleration_plus_g` for tag
 /// `plus`; an empty tag gives the `summary.json` keys).
 pub fn headers(tag: &str) -> Vec<String> {
-    LOAD_COLUMNS
+    FlightLoads::COLUMNS
         .iter()
         .map(|(name, unit)| match tag {
             "" => format!("{name}_{unit}"),
@@ -43,9 +16,9 @@ pub fn headers(tag: &str) -> Vec<String> {
         .collect()
 }
 
-/// The cells of `l` in [`LOAD_COLUMNS`] order (NaN, an empty cell, for a missed flight).
+/// The cells of `l` in [`FlightLoads::COLUMNS`] order (NaN, an empty cell, for a missed flight).
 pub fn cells(l: &FlightLoads) -> Vec<Cell> {
-    values(l).into_iter().map(Cell::from).collect()
+    l.values().into_iter().map(Cell::from).collect()
 }
 
 #[cfg(test)]

@@ -6,7 +6,9 @@ use marsnet_stats::Summary;
 
 use crate::mc::decompose::Decomposition;
 use crate::mc::record::{TrialRecord, to_csv};
-use crate::mc::results::{LoadsStats, NominalSite, TargetMcResults};
+use marsnet_dynamics::loads::LoadsStats;
+
+use crate::mc::results::{NominalSite, TargetMcResults};
 use crate::tables::loads;
 
 /// Table 4, the entry-load statistics (probes of nose radius `nose_radius_m`) and the

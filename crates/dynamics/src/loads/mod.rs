@@ -69,6 +69,10 @@
 //! vehicle): pass each integration's segments with the equations of motion that flew them.
 //! The peaks and the heat load then cover the whole flight.
 
+mod stats;
+
+pub use stats::LoadsStats;
+
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -268,6 +272,33 @@ pub struct FlightLoads {
 }
 
 impl FlightLoads {
+    /// The fields as (quantity, unit), in declaration order: each field, and its column in
+    /// the CSVs, is named `quantity_unit` (the `summary.json` key).
+    pub const COLUMNS: [(&'static str, &'static str); 8] = [
+        ("peak_deceleration", "g"),
+        ("peak_deceleration_time", "s"),
+        ("peak_deceleration_altitude", "km"),
+        ("peak_dynamic_pressure", "pa"),
+        ("peak_dynamic_pressure_time", "s"),
+        ("peak_heat_rate", "w_cm2"),
+        ("peak_heat_rate_time", "s"),
+        ("heat_load", "j_cm2"),
+    ];
+
+    /// The values in [`Self::COLUMNS`] order.
+    pub fn values(&self) -> [f64; 8] {
+        [
+            self.peak_deceleration_g,
+            self.peak_deceleration_time_s,
+            self.peak_deceleration_altitude_km,
+            self.peak_dynamic_pressure_pa,
+            self.peak_dynamic_pressure_time_s,
+            self.peak_heat_rate_w_cm2,
+            self.peak_heat_rate_time_s,
+            self.heat_load_j_cm2,
+        ]
+    }
+
     /// Every value NaN: the loads of a flight that did not come down (a miss), so that a table
     /// of flights keeps one shape (NaN is written as null in JSON, empty in CSV).
     pub const UNAVAILABLE: Self = Self {
