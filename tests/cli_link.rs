@@ -59,6 +59,19 @@ fn cli_link_design_writes_the_summary_contract() {
     assert!(r["sub_mars_point"][0]["lat_deg"].is_f64());
     let window = ["min_deg", "max_deg", "width_deg"];
     assert_numbers(&r["mro_window"], "mro_window", &window);
+    // Entry loads beside the events: the nominal flight and the no-chute reference.
+    let loads = [
+        "peak_deceleration_g",
+        "peak_deceleration_time_s",
+        "peak_deceleration_altitude_km",
+        "peak_dynamic_pressure_pa",
+        "peak_dynamic_pressure_time_s",
+        "peak_heat_rate_w_cm2",
+        "peak_heat_rate_time_s",
+        "heat_load_j_cm2",
+    ];
+    assert_numbers(&r["loads"], "loads", &loads);
+    assert_numbers(&r["no_chute_loads"], "no_chute_loads", &loads);
     let best = r["marco_best"].as_array().expect("marco_best");
     assert_eq!(best.len(), 2);
     let target = ["b_r_km", "b_t_km", "min_margin_db"];
@@ -68,6 +81,8 @@ fn cli_link_design_writes_the_summary_contract() {
         &[
             "events.csv",
             "links.csv",
+            "loads.csv",
+            "doppler.csv",
             "dte.csv",
             "sub_mars_point.csv",
             "phasing_map.csv",
@@ -109,12 +124,68 @@ fn cli_link_mc_three_shards_merged_equal_the_unsharded_run() {
         common::files(&dir("merged"), ""),
         "file list"
     );
-    for f in ["traces.csv", "metrics.csv", "cases.csv", "case_traces.f32"] {
+    for f in [
+        "traces.csv",
+        "metrics.csv",
+        "cases.csv",
+        "case_traces.f32",
+        "doppler_traces.csv",
+        "case_doppler.f32",
+    ] {
         assert!(same.tables.iter().any(|x| x == f), "missing {f}");
     }
     let msgs = &same.messages;
     assert!(msgs.iter().any(|m| m.0 == "/link/case"));
     assert_eq!(msgs.iter().filter(|m| m.0 == "/link/case").count(), 30);
+    for station in ["Green_Bank", "Effelsberg"] {
+        let count = |t: &str| msgs.iter().filter(|m| m.0 == t).count();
+        assert_eq!(count(&format!("/link/{station}/doppler_case")), 30);
+        assert!(count(&format!("/link/{station}/doppler")) > 1000);
+    }
+    for fig in ["", "_vs_nominal", "_vs_no_chute"] {
+        let png = format!("mc_doppler_greenbank{fig}.png");
+        assert!(same.plots.iter().any(|p| *p == png), "missing plot {png}");
+    }
+    // The Doppler summary (issue 17 contract) and the cases.csv columns appended after the
+    // existing ones.
+    let doppler = &w["results"]["doppler"];
+    let stations = doppler["stations"].as_array().expect("doppler.stations");
+    assert_eq!(stations.len(), 2);
+    for s in stations {
+        assert!(s["name"].is_string());
+        for key in [
+            "net_shift_entry_to_td_hz",
+            "chute_jump_vs_no_chute_hz",
+            "chute_jump_vs_nominal_hz",
+        ] {
+            assert_numbers(&s[key], key, &["min", "p50", "max"]);
+        }
+    }
+    assert_eq!(doppler["cases_drawn"], 30, "cases_drawn 100 of 30 cases");
+    let csv = std::fs::read_to_string(dir("whole").join("cases.csv")).expect("cases.csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    assert_eq!(header[..3], ["case", "parachute_s", "heatshield_s"]);
+    let doppler_at = header.len() - 16;
+    assert_eq!(header[doppler_at - 1], "effelsberg_min_elevation_5min_deg");
+    assert_eq!(header[doppler_at], "greenbank_doppler_at_entry_hz");
+    assert_eq!(
+        header[doppler_at + 7],
+        "effelsberg_doppler_chute_jump_vs_nominal_hz"
+    );
+    assert_eq!(header[doppler_at + 8], "peak_deceleration_g");
+    assert_eq!(header[header.len() - 1], "heat_load_j_cm2");
+    // Entry-load statistics over the cases.
+    let loads = &w["results"]["loads"];
+    for key in [
+        "peak_deceleration_g",
+        "peak_deceleration_altitude_km",
+        "peak_dynamic_pressure_pa",
+        "peak_heat_rate_w_cm2",
+        "heat_load_j_cm2",
+    ] {
+        assert_numbers(&loads[key], key, &["mean", "p99", "max"]);
+    }
+    assert_eq!(loads["cases"], 30);
     assert!(!same.plots.is_empty());
     assert_eq!(text(&whole.stdout), text(&merged.stdout), "report");
     // The shard folders hold the engine's manifest and records.

@@ -53,6 +53,12 @@
 //! D(t) = Δf_nominal − Δf_no-chute at touchdown and at deploy + w, and its jump across deploy
 //! D(t_chute + w) − D(t_chute − w) (w = `doppler.jump_window_s`; D = 0 before deploy, so the
 //! jump is D(t_chute + w)).
+//!
+//! # `link mc`
+//!
+//! [`crate::mc::doppler`] evaluates the same paths for every case with the receivers
+//! tabulated once ([`ReceiverTable`], [`one_way_tabulated`]): the same light-time iteration
+//! and Doppler formula, the receiver's state interpolated instead of recomputed (≤ 1e-8 Hz).
 
 use marsnet_dynamics::conics::propagate_kepler;
 use marsnet_dynamics::ephemeris::Body as Planet;
@@ -91,6 +97,12 @@ pub enum DopplerError {
     LightTime {
         /// Emission time, s since entry.
         t_s: f64,
+    },
+    /// A station index past the tabulated Earth stations.
+    #[error("no Earth station {index} in the Doppler set-up")]
+    NoStation {
+        /// The index asked for.
+        index: usize,
     },
 }
 
@@ -272,17 +284,31 @@ pub fn one_way(
 ) -> Result<OneWay, DopplerError> {
     let tx = lander.state_helio(eph, t_s)?;
     let t_emit = lander.entry_tdb_s() + t_s;
-    let mut tau = 0.0;
+    forward_light_time(&tx, (t_s, t_emit), 0.0, |tdb| {
+        receiver_state_helio(geometry, eph, tdb)
+    })
+}
+
+/// The forward light time from the transmitter state `tx` emitted at `t_emit_tdb_s` (`t_s`
+/// since entry) to the receiver whose heliocentric state at a TDB epoch is `rx_at`: c τ =
+/// |r_r(t + τ) − r_t(t)| by fixed-point iteration from `tau_s` to [`LIGHT_TIME_TOL_S`] (each
+/// step gains a factor |v_r|/c ≈ 1e-4).
+fn forward_light_time(
+    tx: &HelioState,
+    (t_s, t_emit_tdb_s): (f64, f64),
+    mut tau_s: f64,
+    rx_at: impl Fn(f64) -> Result<HelioState, DopplerError>,
+) -> Result<OneWay, DopplerError> {
     for _ in 0..LIGHT_TIME_MAX_ITER {
-        let rx = receiver_state_helio(geometry, eph, t_emit + tau)?;
+        let rx = rx_at(t_emit_tdb_s + tau_s)?;
         let los = rx.r_m - tx.r_m;
         let next = los.norm() / SPEED_OF_LIGHT_M_S;
-        let change = next - tau;
-        tau = next;
+        let change = next - tau_s;
+        tau_s = next;
         if change.abs() < LIGHT_TIME_TOL_S {
             return Ok(OneWay {
                 t_s,
-                light_time_s: tau,
+                light_time_s: tau_s,
                 n_hat: los.normalize(),
                 v_tx_m_s: tx.v_m_s,
                 v_rx_m_s: rx.v_m_s,
@@ -307,6 +333,95 @@ pub fn shifts_hz(
         .iter()
         .map(|&t| Ok(one_way(lander, geometry, eph, t)?.shift_hz(carrier_hz)))
         .collect()
+}
+
+/// A receiver's heliocentric states tabulated on a uniform TDB grid, for evaluating many
+/// signal paths to the same receiver (the `link mc` cases): cubic Hermite interpolation of the
+/// exact states ([`receiver_state_helio`]) at the nodes, the exact state outside the table.
+///
+/// Interpolation error: a cubic Hermite piece of width h has position error ≤ h⁴ max|r⁗|/384
+/// and velocity error ≲ h³ max|r⁗|/72. For an Earth station the largest fourth derivative is
+/// the rotation's ω⁴ R ≈ (7.29e-5 rad/s)⁴ · 6.4e6 m ≈ 1.8e-10 m/s⁴ (the Earth's orbit
+/// contributes 1e-20), so at h = [`RECEIVER_TABLE_STEP_S`] = 10 s: ≤ 5e-9 m and ≲ 3e-9 m/s,
+/// 4e-9 Hz at 401.6 MHz; f64 rounding of heliocentric positions (1.5e11 m) adds ~2e-5 m and
+/// ~4e-6 m/s to the interpolated velocity (5e-6 Hz).
+#[derive(Debug, Clone)]
+pub struct ReceiverTable {
+    geometry: AssetGeometry,
+    t0_tdb_s: f64,
+    step_s: f64,
+    nodes: Vec<HelioState>,
+}
+
+/// Node spacing of a [`ReceiverTable`], s.
+pub const RECEIVER_TABLE_STEP_S: f64 = 10.0;
+
+impl ReceiverTable {
+    /// The states of `geometry` every [`RECEIVER_TABLE_STEP_S`] over [`t0_tdb_s`, `t1_tdb_s`]
+    /// (TDB s past J2000; at least two nodes).
+    ///
+    /// # Errors
+    /// Ephemeris and Earth-orientation failures at a node.
+    pub fn new(
+        geometry: &AssetGeometry,
+        eph: &dyn Ephemeris,
+        t0_tdb_s: f64,
+        t1_tdb_s: f64,
+    ) -> Result<Self, DopplerError> {
+        let step_s = RECEIVER_TABLE_STEP_S;
+        let n = (((t1_tdb_s - t0_tdb_s) / step_s).ceil().max(1.0) as usize) + 1;
+        let nodes = (0..n)
+            .map(|k| receiver_state_helio(geometry, eph, t0_tdb_s + step_s * k as f64))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Self {
+            geometry: geometry.clone(),
+            t0_tdb_s,
+            step_s,
+            nodes,
+        })
+    }
+
+    /// The receiver's heliocentric state at `tdb_s`: interpolated inside the table, exact
+    /// outside.
+    ///
+    /// # Errors
+    /// Outside the table: ephemeris and Earth-orientation failures.
+    pub fn state(&self, eph: &dyn Ephemeris, tdb_s: f64) -> Result<HelioState, DopplerError> {
+        let x = (tdb_s - self.t0_tdb_s) / self.step_s;
+        let last = self.nodes.len() - 1;
+        if !(x >= 0.0 && x <= last as f64) {
+            return receiver_state_helio(&self.geometry, eph, tdb_s);
+        }
+        let i = (x.floor() as usize).min(last - 1);
+        let (a, b) = (&self.nodes[i], &self.nodes[i + 1]);
+        let t0 = self.t0_tdb_s + self.step_s * i as f64;
+        // Hermite in the time offset from the first node (full TDB seconds would lose digits).
+        let (r_m, v_m_s) = hermite(
+            (0.0, &a.r_m, &a.v_m_s),
+            (self.step_s, &b.r_m, &b.v_m_s),
+            tdb_s - t0,
+        );
+        Ok(HelioState { r_m, v_m_s })
+    }
+}
+
+/// The path from a transmitter at heliocentric state `tx` emitting at `t_emit_tdb_s` to the
+/// tabulated receiver `rx`: the forward light time by the same fixed-point iteration as
+/// [`one_way`] (to 1e-11 s), started from `tau_guess_s` (e.g. a reference trajectory's light
+/// time at that time: each step gains a factor |v_r|/c ≈ 1e-4, so two or three steps).
+/// `times` = (`t_s`, `t_emit_tdb_s`): the emission time since entry that the result carries,
+/// and as a TDB epoch.
+///
+/// # Errors
+/// [`DopplerError::LightTime`]; the receiver's failures outside its table.
+pub fn one_way_tabulated(
+    tx: &HelioState,
+    rx: &ReceiverTable,
+    eph: &dyn Ephemeris,
+    times: (f64, f64),
+    tau_guess_s: f64,
+) -> Result<OneWay, DopplerError> {
+    forward_light_time(tx, times, tau_guess_s, |tdb| rx.state(eph, tdb))
 }
 
 /// One asset's Doppler values at the events (module docs, "Products"), Hz.
@@ -343,6 +458,17 @@ pub struct AssetDoppler {
     pub light_time_s: Vec<f64>,
     /// Values at the events.
     pub events: DopplerEvents,
+}
+
+impl AssetDoppler {
+    /// D(t) = nominal − no-chute on the grid, Hz (Fig. 19's reference curve).
+    pub fn no_chute_difference_hz(&self) -> Vec<f64> {
+        self.nominal_hz
+            .iter()
+            .zip(&self.no_chute_hz)
+            .map(|(n, r)| n - r)
+            .collect()
+    }
 }
 
 /// The Doppler predicts of a design.

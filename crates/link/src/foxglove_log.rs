@@ -8,6 +8,13 @@
 //!   the timeline (approach, EDL, surface), each Mars asset's track, and for Earth stations a
 //!   line from the landing site toward the Earth (10 units long) at touchdown.
 //! * `/log` (`foxglove.Log`): the run's summary lines.
+//! * `link mc`: `/link/case` per case and `/link/<asset>/trace` ([`TraceMessage`]) per grid
+//!   time; per Earth station `/link/<station>/doppler_case` ([`DopplerCaseMessage`], the case's
+//!   Doppler jumps and net shift, log time 0 like `/link/case`) and `/link/<station>/doppler`
+//!   ([`DopplerTraceMessage`]: the nominal and no-chute Doppler and the min / 1st / 50th /
+//!   99th percentile / max over cases of the differences from both) per grid time. The drawn
+//!   cases' own traces are not logged (100 cases × 1100 s × 2 stations would add ~2 MB of
+//!   near-duplicate series); case_doppler.f32 holds every case's.
 //!
 //! Asset names become topic names with spaces as `_` (`/link/Green_Bank/margin`).
 
@@ -18,6 +25,7 @@ use nalgebra::Vector3;
 
 use crate::design::LinkDesign;
 use crate::mc::case::CaseResult;
+use crate::mc::doppler_results::{PercentileTraces, StationDopplerStats};
 use crate::mc::results::McResults;
 use crate::relay::AssetKind;
 
@@ -222,6 +230,85 @@ pub struct CaseMessage {
     pub dfpa_deg: f64,
 }
 
+/// One grid time of an Earth station's Monte Carlo Doppler on `/link/<station>/doppler`
+/// (log time: simulation time, 0 at the timeline start), Hz, positive = approaching.
+#[derive(Debug, Clone, PartialEq, foxglove::Encode)]
+pub struct DopplerTraceMessage {
+    /// Time since entry (emission), s.
+    pub t_since_entry_s: f64,
+    /// Nominal Doppler shift.
+    pub nominal_hz: f64,
+    /// No-chute reference Doppler shift.
+    pub no_chute_hz: f64,
+    /// Smallest case − nominal.
+    pub vs_nominal_min_hz: f64,
+    /// 1st percentile of case − nominal.
+    pub vs_nominal_p1_hz: f64,
+    /// Median of case − nominal.
+    pub vs_nominal_p50_hz: f64,
+    /// 99th percentile of case − nominal.
+    pub vs_nominal_p99_hz: f64,
+    /// Largest case − nominal.
+    pub vs_nominal_max_hz: f64,
+    /// Smallest case − no-chute.
+    pub vs_no_chute_min_hz: f64,
+    /// 1st percentile of case − no-chute.
+    pub vs_no_chute_p1_hz: f64,
+    /// Median of case − no-chute.
+    pub vs_no_chute_p50_hz: f64,
+    /// 99th percentile of case − no-chute.
+    pub vs_no_chute_p99_hz: f64,
+    /// Largest case − no-chute.
+    pub vs_no_chute_max_hz: f64,
+}
+
+impl DopplerTraceMessage {
+    /// Grid time `k` of `s` at `t_since_entry_s`.
+    fn at(s: &StationDopplerStats, k: usize, t_since_entry_s: f64) -> Self {
+        let tr = &s.traces;
+        let p = |x: &PercentileTraces| [x.min[k], x.p1[k], x.p50[k], x.p99[k], x.max[k]];
+        let ([n0, n1, n50, n99, n100], [r0, r1, r50, r99, r100]) =
+            (p(&tr.vs_nominal), p(&tr.vs_no_chute));
+        Self {
+            t_since_entry_s,
+            nominal_hz: tr.nominal_hz[k],
+            no_chute_hz: tr.no_chute_hz[k],
+            vs_nominal_min_hz: n0,
+            vs_nominal_p1_hz: n1,
+            vs_nominal_p50_hz: n50,
+            vs_nominal_p99_hz: n99,
+            vs_nominal_max_hz: n100,
+            vs_no_chute_min_hz: r0,
+            vs_no_chute_p1_hz: r1,
+            vs_no_chute_p50_hz: r50,
+            vs_no_chute_p99_hz: r99,
+            vs_no_chute_max_hz: r100,
+        }
+    }
+}
+
+/// One case's Doppler values at an Earth station on `/link/<station>/doppler_case` (log time
+/// 0), Hz.
+#[derive(Debug, Clone, PartialEq, foxglove::Encode)]
+pub struct DopplerCaseMessage {
+    /// Case index.
+    pub case: u64,
+    /// Doppler shift at the case's entry.
+    pub at_entry_hz: f64,
+    /// Net shift entry → touchdown.
+    pub net_shift_entry_to_td_hz: f64,
+    /// Jump of case − no-chute across the case's deploy.
+    pub chute_jump_vs_no_chute_hz: f64,
+    /// Jump of case − nominal across the case's deploy.
+    pub chute_jump_vs_nominal_hz: f64,
+}
+
+/// The topic of an Earth station's `link mc` Doppler series (`suffix` "doppler" or
+/// "doppler_case").
+pub fn doppler_topic(station: &str, suffix: &str) -> String {
+    format!("/link/{}/{suffix}", station.replace(' ', "_"))
+}
+
 /// The topic of an asset's Monte Carlo traces.
 pub fn trace_topic(asset: &str) -> String {
     format!("/link/{}/trace", asset.replace(' ', "_"))
@@ -254,6 +341,27 @@ pub fn write_mc(
             },
         )?;
     }
+    let stations = &results.doppler.stations;
+    let case_topics: Vec<String> = stations
+        .iter()
+        .map(|s| doppler_topic(&s.name, "doppler_case"))
+        .collect();
+    for c in cases {
+        for (d, topic) in c.doppler.iter().zip(&case_topics) {
+            let msg = DopplerCaseMessage {
+                case: c.case,
+                at_entry_hz: d.at_entry_hz,
+                net_shift_entry_to_td_hz: d.net_shift_entry_to_td_hz,
+                chute_jump_vs_no_chute_hz: d.chute_jump_vs_no_chute_hz,
+                chute_jump_vs_nominal_hz: d.chute_jump_vs_nominal_hz,
+            };
+            log.write(topic, 0, &msg)?;
+        }
+    }
+    let doppler_topics: Vec<String> = stations
+        .iter()
+        .map(|s| doppler_topic(&s.name, "doppler"))
+        .collect();
     let t0 = results.times_s.first().copied().unwrap_or(0.0);
     let topics: Vec<String> = results
         .traces
@@ -276,6 +384,9 @@ pub fn write_mc(
                     threshold_dbm: tr.threshold_dbm,
                 },
             )?;
+        }
+        for (s, topic) in stations.iter().zip(&doppler_topics) {
+            log.write(topic, ns, &DopplerTraceMessage::at(s, i, *t))?;
         }
     }
     Ok(())

@@ -15,7 +15,10 @@
 //! * [`phasing`] — the orbiter phasing map and window (paper Fig. 6).
 //! * [`marco_map`] — the flyby B-plane target map and best targets (paper Fig. 7).
 //! * [`design`] — `marsnet link design`: all of the above on the nominal trajectory.
-//! * [`mc`] — `marsnet link mc`: the EDL Monte Carlo of the link margins (Table 3, Figs. 11–13).
+//! * [`mc`] — `marsnet link mc`: the EDL Monte Carlo of the link margins (Table 3, Figs. 11–13)
+//!   and of the Doppler predicts (Figs. 17–19).
+//! * [`loads`] — entry loads of the EDL flights (peak deceleration, dynamic pressure,
+//!   Sutton–Graves heat rate, heat load): columns, statistics, report lines.
 //! * [`summary`] — the typed summary.json `results` of `link design`.
 //! * [`report`], [`tables`], [`plots`], [`foxglove_log`] — the outputs (stdout report, CSV
 //!   tables, figures, run.mcap topics) as functions of the design and the typed results.
@@ -31,6 +34,7 @@ pub mod dte;
 pub mod edl;
 pub mod foxglove_log;
 pub mod launch_period;
+pub mod loads;
 pub mod marco_map;
 pub mod mc;
 pub mod phasing;

@@ -147,6 +147,11 @@ pub fn design_lines(sc: &LinkScenario, r: &DesignSummary) -> Vec<String> {
         ));
     }
     lines.push(r.doppler.report_line());
+    lines.push(crate::loads::report_line("nominal", &r.loads));
+    lines.push(crate::loads::report_line(
+        "no-chute reference",
+        &r.no_chute_loads,
+    ));
     if let (Some(a), Some(b)) = (r.sub_mars_point.first(), r.sub_mars_point.last()) {
         lines.push(format!(
             "sub-Mars point: {:.2} N {:.2} E at {} to {:.2} N {:.2} E at {} (Earth reception times)",
@@ -353,5 +358,39 @@ pub fn mc_report(r: &McResults) -> String {
         "\nworst case (1st percentile - beard) below threshold, seconds of the timeline: {}\n",
         below.join(", ")
     ));
+    text.push_str(&mc_doppler_line(r));
+    text.push('\n');
+    if let Some(l) = &r.loads {
+        text.push_str(&crate::loads::stats_report_line(l));
+        text.push('\n');
+    }
     text
+}
+
+/// The Doppler line of the `link mc` report: per Earth station min / median / max over cases
+/// of the net shift entry → touchdown and of the deploy jumps against the no-chute reference
+/// (Wallace et al.: "a minimum +200 Hz jump") and against the nominal.
+pub fn mc_doppler_line(r: &McResults) -> String {
+    let d = &r.doppler;
+    let three = |s: &crate::mc::doppler_results::Spread| {
+        format!("{:+.0} / {:+.0} / {:+.0}", s.min, s.p50, s.max)
+    };
+    let stations: Vec<String> = d
+        .stations
+        .iter()
+        .map(|s| {
+            format!(
+                "{}: net entry->TD {} Hz, chute jump vs no-chute {} Hz, vs nominal {} Hz",
+                s.name,
+                three(&s.net_shift_entry_to_td_hz),
+                three(&s.chute_jump_vs_no_chute_hz),
+                three(&s.chute_jump_vs_nominal_hz)
+            )
+        })
+        .collect();
+    format!(
+        "Doppler {:.3} MHz, min / median / max over cases [Figs. 17-19]: {}",
+        d.carrier_hz / 1e6,
+        stations.join("; ")
+    )
 }

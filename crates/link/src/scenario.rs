@@ -595,19 +595,28 @@ pub struct DopplerConfig {
     /// Half-width of the window across parachute deploy over which the jump of the nominal −
     /// no-chute difference is taken, s: in (0, 60] (the chute slows the vehicle within ~10 s).
     pub jump_window_s: f64,
+    /// `link mc`: cases drawn in the Figs. 17–19 plots (the first by index; the paper draws
+    /// 100): 0 to [`MAX_DOPPLER_CASES_DRAWN`] (0: the references only).
+    pub cases_drawn: usize,
 }
+
+/// Most cases drawn in the `link mc` Doppler figures (each is a line of ~500 points in three
+/// SVGs per station).
+pub const MAX_DOPPLER_CASES_DRAWN: usize = 1000;
 
 impl Default for DopplerConfig {
     fn default() -> Self {
         Self {
             carrier_hz: INSIGHT_DOPPLER_CARRIER_HZ,
             jump_window_s: 10.0,
+            cases_drawn: 100,
         }
     }
 }
 
 impl DopplerConfig {
-    /// A carrier in the radio band of `transmitter.frequency_hz`; a window in (0, 60] s.
+    /// A carrier in the radio band of `transmitter.frequency_hz`; a window in (0, 60] s; at
+    /// most [`MAX_DOPPLER_CASES_DRAWN`] cases drawn.
     fn validate_into(&self, mut c: Checks) {
         let band = Rule::closed(
             30e6,
@@ -617,6 +626,8 @@ impl DopplerConfig {
         check_field!(c, self.carrier_hz, band);
         let window = Rule::left_open(0.0, 60.0, "in (0, 60] s");
         check_field!(c, self.jump_window_s, window);
+        let drawn = self.cases_drawn <= MAX_DOPPLER_CASES_DRAWN;
+        c.require("cases_drawn", self.cases_drawn, drawn, "in 0..=1000");
     }
 }
 
@@ -1274,7 +1285,7 @@ fn tolerances_into(mut c: Checks, t: &marsnet_dynamics::trajectory::Tolerances) 
 /// What the scenario adds to [`EdlConfig::validate`] for `edl`: the entry interface, the
 /// integrator tolerances, a flight search of at most 1 h per phase, an output step in (0, 60]
 /// s with at most [`MAX_GRID_SAMPLES`] samples up to `latest_touchdown_s`, a touchdown speed
-/// of at least 0.1 m/s (it sets the longest powered descent).
+/// of at least 0.1 m/s (it sets the longest powered descent), a nose radius in (0, 100] m.
 fn edl_into(mut c: Checks, edl: &EdlConfig, latest_touchdown_s: f64) {
     edl.entry.interface.validate_into(c.section("entry"));
     tolerances_into(c.section("tolerances"), &edl.tolerances);
@@ -1292,7 +1303,14 @@ fn edl_into(mut c: Checks, edl: &EdlConfig, latest_touchdown_s: f64) {
     let pd = &edl.powered_descent;
     let mut p = c.section("powered_descent");
     check_field!(p, pd.touchdown_speed_m_s, TOUCHDOWN_SPEED);
+    let shell = &edl.aeroshell;
+    let mut a = c.section("aeroshell");
+    check_field!(a, shell.nose_radius_m, NOSE_RADIUS);
 }
+
+/// A heat shield's nose radius (the Sutton–Graves heating): a spherical nose, from a sharp
+/// cone's millimetres to a blunt capsule's metres (Apollo 4.7 m; InSight 0.66 m).
+const NOSE_RADIUS: Rule = Rule::left_open(0.0, 100.0, "in (0, 100] m");
 
 impl LinkScenario {
     /// The latest touchdown the EDL allows, s after entry: the grids' span before the EDL is

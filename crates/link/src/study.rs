@@ -3,13 +3,14 @@
 //! merges shards; these impls say what is computed and written.
 //!
 //! * [`Design`] — the nominal design ([`crate::design::run`]); results
-//!   [`DesignSummary`]; files events.csv, links.csv, doppler.csv, dte.csv, mro_table.csv,
+//!   [`DesignSummary`]; files events.csv, links.csv, doppler.csv, loads.csv, dte.csv,
+//!   mro_table.csv,
 //!   launch_period.csv, sub_mars_point.csv,
 //!   phasing_map.csv, marco_map.csv, run.mcap topics, the design figures.
 //! * [`Mc`] — design step: ephemeris, nominal design and the shared [`McSetup`] (which owns
 //!   both); one trial = [`McSetup::run_case`]; results [`McResults`] from the cases in index
-//!   order; files traces.csv, metrics.csv, cases.csv, case_traces.f32, run.mcap topics, the
-//!   Figs. 11–13.
+//!   order; files traces.csv, metrics.csv, doppler_traces.csv, cases.csv, case_traces.f32,
+//!   case_doppler.f32, run.mcap topics, the Figs. 11–13 and 17–19.
 
 use marsnet_engine::{Context, Done, Outputs, Run, Study, StudyError, StudyInfo};
 
@@ -85,6 +86,7 @@ impl Study for Design {
         out.csv("events.csv", &tables::events_csv(d))?;
         out.csv("links.csv", &tables::links_csv(d))?;
         out.csv("doppler.csv", &tables::doppler_csv(d))?;
+        out.csv("loads.csv", &tables::loads_csv(d))?;
         out.csv("dte.csv", &tables::dte_csv(d))?;
         out.csv("mro_table.csv", &tables::mro_csv(d))?;
         out.csv("launch_period.csv", &tables::launch_period_csv(d))?;
@@ -161,16 +163,22 @@ impl Study for Mc {
             .iter()
             .map(|a| a.asset.name.clone())
             .collect();
+        let stations: Vec<String> = r.doppler.stations.iter().map(|s| s.name.clone()).collect();
         out.csv("traces.csv", &tables::traces_csv(r))?;
         out.csv("metrics.csv", &tables::metrics_csv(r))?;
-        let (no, nf) = (sc.orbiters.len(), sc.flybys.len());
-        out.bytes(
-            "cases.csv",
-            record::to_csv(&names, no, nf, records).as_bytes(),
-        )?;
+        out.csv("doppler_traces.csv", &tables::mc_doppler_csv(r))?;
+        let columns = record::Columns {
+            assets: &names,
+            stations: &stations,
+            orbiters: sc.orbiters.len(),
+            flybys: sc.flybys.len(),
+        };
+        out.bytes("cases.csv", record::to_csv(columns, records).as_bytes())?;
         out.bytes("case_traces.f32", &record::traces_bytes(records))?;
+        out.bytes("case_doppler.f32", &record::doppler_bytes(records))?;
         foxglove_log::write_mc(out.mcap(), r, records, &[report::mc_headline(r)])?;
         plots::mc::mc(&out.plots_dir(), r)?;
+        plots::mc_doppler::mc_doppler(&out.plots_dir(), r, setup.design(), records)?;
         Ok(())
     }
 }

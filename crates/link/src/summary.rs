@@ -1,5 +1,6 @@
 //! The `results` of summary.json for `link design` (30-link.md "summary.json results keys").
 
+use marsnet_dynamics::loads::FlightLoads;
 use marsnet_dynamics::time::format_utc;
 use serde::Serialize;
 
@@ -157,6 +158,10 @@ pub struct RollSummary {
 pub struct DesignSummary {
     /// Event times, s since entry.
     pub events_s: EventsSummary,
+    /// Entry loads of the nominal flight ([`crate::loads`]).
+    pub loads: FlightLoads,
+    /// Entry loads of the no-chute reference (ballistic to impact).
+    pub no_chute_loads: FlightLoads,
     /// Per asset.
     pub assets: Vec<AssetSummary>,
     /// DTE geometry table (Table 1), one row per launch date.
@@ -224,6 +229,8 @@ pub fn design_summary(d: &LinkDesign, relay_start_s: f64) -> DesignSummary {
             lander_separation: ev.lander_separation_s,
             touchdown: ev.touchdown_s,
         },
+        loads: d.track.edl.loads,
+        no_chute_loads: d.doppler.no_chute.loads,
         assets,
         dte: d.dte.clone(),
         mro_table: d.mro_table.clone(),

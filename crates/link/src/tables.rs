@@ -337,3 +337,51 @@ pub fn metrics_csv(r: &McResults) -> CsvTable {
     }
     metrics
 }
+
+/// doppler_traces.csv (`link mc`): per Earth station and grid time, the nominal and no-chute
+/// Doppler shifts and the percentiles over cases of each case's difference from both, Hz.
+pub fn mc_doppler_csv(r: &McResults) -> CsvTable {
+    let mut header = vec![
+        "station".to_string(),
+        "t_since_entry_s".into(),
+        "nominal_hz".into(),
+        "no_chute_hz".into(),
+    ];
+    for against in ["vs_nominal", "vs_no_chute"] {
+        for p in ["min", "p1", "p50", "p99", "max"] {
+            header.push(format!("{against}_{p}_hz"));
+        }
+    }
+    let mut t = CsvTable::new(header);
+    for s in &r.doppler.stations {
+        let tr = &s.traces;
+        for (k, &time) in r.times_s.iter().enumerate() {
+            let mut row = vec![
+                s.name.as_str().into(),
+                time.into(),
+                tr.nominal_hz[k].into(),
+                tr.no_chute_hz[k].into(),
+            ];
+            for p in [&tr.vs_nominal, &tr.vs_no_chute] {
+                row.extend([p.min[k], p.p1[k], p.p50[k], p.p99[k], p.max[k]].map(Into::into));
+            }
+            t.push(row);
+        }
+    }
+    t
+}
+
+/// loads.csv (`link design`): the entry loads of the nominal flight and of the no-chute
+/// reference ([`marsnet_dynamics::loads::FlightLoads::COLUMNS`]).
+pub fn loads_csv(d: &LinkDesign) -> CsvTable {
+    let mut t = CsvTable::new(std::iter::once("flight".to_string()).chain(crate::loads::headers()));
+    for (name, l) in [
+        ("nominal", &d.track.edl.loads),
+        ("no_chute", &d.doppler.no_chute.loads),
+    ] {
+        let mut row = vec![name.into()];
+        row.extend(l.values().map(Into::into));
+        t.push(row);
+    }
+    t
+}

@@ -8,57 +8,15 @@
 
 use marsnet_dynamics::ephemeris::Ephemeris;
 use marsnet_link::design::{LinkDesign, ephemeris, run_with};
-use marsnet_link::doppler::{
-    DopplerInputs, LanderEmitter, design_doppler, one_way, receiver_state_helio,
-};
+use marsnet_link::doppler::{DopplerInputs, LanderEmitter, design_doppler, one_way};
 use marsnet_link::edl::EdlTrajectory;
 use marsnet_link::relay::{AssetKind, RelayAsset};
 use marsnet_link::scenario::LinkScenario;
-use marsnet_linkbudget::budget::SPEED_OF_LIGHT_M_S;
 use marsnet_validation::{Check, Tolerance, verify};
 
-/// Emission time t_e (s since entry) of the signal received at `t_rx_s` (s since entry) by
-/// `asset`: t_e = T − |r_r(T) − r_t(t_e)|/c by fixed-point iteration, positions only.
-fn emission_time(
-    lander: &LanderEmitter<'_>,
-    asset: &RelayAsset,
-    eph: &dyn Ephemeris,
-    t_rx_s: f64,
-) -> f64 {
-    let entry = lander.entry_tdb_s();
-    let rx = receiver_state_helio(&asset.geometry, eph, entry + t_rx_s)
-        .unwrap()
-        .r_m;
-    let mut t_e = t_rx_s;
-    for _ in 0..40 {
-        let tx = lander.state_helio(eph, t_e).unwrap().r_m;
-        let next = t_rx_s - (rx - tx).norm() / SPEED_OF_LIGHT_M_S;
-        let done = (next - t_e).abs() < 1e-13;
-        t_e = next;
-        if done {
-            break;
-        }
-    }
-    t_e
-}
+mod common;
 
-/// −f ρ̇(T)/c by the five-point stencil [8 (ρ(T+h) − ρ(T−h)) − (ρ(T+2h) − ρ(T−2h))]/(12 h),
-/// exact for a cubic in T (the lander's Hermite pieces; h keeps the stencil inside one).
-fn fd_shift_hz(
-    lander: &LanderEmitter<'_>,
-    asset: &RelayAsset,
-    eph: &dyn Ephemeris,
-    t_rx_s: f64,
-    carrier_hz: f64,
-) -> f64 {
-    let h = 0.2;
-    let rho = |dt: f64| {
-        let t = t_rx_s + dt;
-        SPEED_OF_LIGHT_M_S * (t - emission_time(lander, asset, eph, t))
-    };
-    let rate = (8.0 * (rho(h) - rho(-h)) - (rho(2.0 * h) - rho(-2.0 * h))) / (12.0 * h);
-    -carrier_hz * rate / SPEED_OF_LIGHT_M_S
-}
+use common::doppler::{emission_time, fd_shift_hz};
 
 /// Largest |model − finite difference| (Hz) for `traj` and `asset` over the timeline, at the
 /// middles of the 1 s samples every 5 s (away from touchdown, where the velocity jumps), and

@@ -280,3 +280,23 @@ fn a_bad_planet_constant_is_named_at_its_key() {
         "{m}"
     );
 }
+
+#[test]
+fn refuses_doppler_figures_and_nose_radii_out_of_range() {
+    assert_refused(&[
+        (
+            "doppler.cases_drawn=5000",
+            "doppler.cases_drawn",
+            "0..=1000",
+        ),
+        (
+            "edl.aeroshell.nose_radius_m=500",
+            "edl.aeroshell.nose_radius_m",
+            "(0, 100] m",
+        ),
+    ]);
+    // Zero is refused by the EDL's own check and the scenario's range, both at the key.
+    let m = with(&["edl.aeroshell.nose_radius_m=0"]).expect_err("nose radius 0");
+    assert!(m.contains("key `edl.aeroshell.nose_radius_m`"), "{m}");
+    assert!(with(&["doppler.cases_drawn=0"]).is_ok());
+}

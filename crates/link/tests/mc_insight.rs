@@ -82,6 +82,14 @@ fn cases_identical_for_one_and_two_threads() {
     let cases: Vec<u64> = (0..40).collect();
     let (a, b) = common::on_1_and_2_threads(|| run_cases(&setup, &cases, &quiet()).unwrap());
     assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    // The comparison covers the Doppler products (two Earth stations, every grid time) and
+    // the entry loads of each case.
+    let n = setup.design().times_s.len();
+    for c in &a {
+        assert_eq!(c.doppler.len(), 2);
+        assert!(c.doppler.iter().all(|s| s.vs_nominal_hz.len() == n));
+        assert!(c.loads.peak_deceleration_g > 1.0 && c.loads.heat_load_j_cm2 > 0.0);
+    }
     // A shard's cases equal the same cases of the whole run.
     let odd: Vec<u64> = (0..40).filter(|c| c % 2 == 1).collect();
     let c = run_cases(&setup, &odd, &quiet()).unwrap();

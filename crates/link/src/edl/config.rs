@@ -69,7 +69,18 @@ pub struct Aeroshell {
     pub diameter_m: f64,
     /// Hypersonic drag coefficient (constant over the entry).
     pub drag_coefficient: f64,
+    /// Nose radius of the heat shield, m: the Sutton–Graves stagnation-point heating of the
+    /// entry loads ([`marsnet_dynamics::loads`]). InSight (the Phoenix 70° sphere-cone):
+    /// [`INSIGHT_NOSE_RADIUS_M`].
+    pub nose_radius_m: f64,
 }
+
+/// InSight's heat-shield nose radius, m: the Phoenix / InSight 70° sphere-cone (Viking
+/// heritage; 2.65 m diameter, nose radius ≈ D/4) is commonly given a nose radius of 0.6638 m
+/// (Phoenix aerodynamics and aerothermal analyses, e.g. Edquist et al., "Aerodynamics for the
+/// Mars Phoenix Entry Capsule", AIAA 2008-7219). The value is used as quoted; it could not be
+/// checked against the paper's text here (0.25 · 2.65 m = 0.6625 m).
+pub const INSIGHT_NOSE_RADIUS_M: f64 = 0.6638;
 
 impl Aeroshell {
     /// Reference (frontal) area π D²/4, m².
@@ -216,6 +227,7 @@ impl EdlConfig {
             entry_mass_kg: 608.0,
             diameter_m: 2.64,
             drag_coefficient: 1.65,
+            nose_radius_m: INSIGHT_NOSE_RADIUS_M,
         };
         Self {
             body: mars_edl_body(),
@@ -301,6 +313,7 @@ impl EdlConfig {
             "aeroshell.drag_coefficient",
             self.aeroshell.drag_coefficient,
         )?;
+        pos("aeroshell.nose_radius_m", self.aeroshell.nose_radius_m)?;
         pos("parachute.diameter_m", self.parachute.diameter_m)?;
         pos(
             "parachute.drag_coefficient",

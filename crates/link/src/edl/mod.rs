@@ -75,6 +75,7 @@ use marsnet_atmosphere::{
 };
 use marsnet_dynamics::eom::EomError;
 use marsnet_dynamics::integrator::IntegrationError;
+use marsnet_dynamics::loads::FlightLoads;
 use marsnet_dynamics::sphere::LatLon;
 use nalgebra::Vector3;
 
@@ -132,6 +133,9 @@ pub enum EdlError {
         /// Last sample, s.
         end_s: f64,
     },
+    /// The entry loads of the flight (an atmosphere failure while sampling them).
+    #[error("entry loads")]
+    Loads(#[source] EomError),
     /// Landing-site targeting did not converge.
     #[error("landing site not reached after {iterations} iterations (miss {miss_m:.1} m)")]
     LandingSiteNotConverged {
@@ -216,6 +220,10 @@ pub struct EdlTrajectory {
     pub touchdown: LatLon,
     /// Touchdown speed, m/s.
     pub touchdown_speed_m_s: f64,
+    /// Entry loads over the integrated phases (entry, parachute with and without the heat
+    /// shield; the kinematic powered descent has no aerodynamic load): peak deceleration,
+    /// dynamic pressure and Sutton–Graves heat rate with the aeroshell's nose radius, heat load.
+    pub loads: FlightLoads,
 }
 
 impl EdlTrajectory {

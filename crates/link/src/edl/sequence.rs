@@ -5,6 +5,7 @@ use marsnet_dynamics::frames::{fixed_to_inertial, inertial_to_fixed, local_une};
 use marsnet_dynamics::integrator::{
     Direction, Event, IntegrationError, Options, Solution, integrate,
 };
+use marsnet_dynamics::loads::{FlightLoads, Heating, LoadsMeter};
 use marsnet_dynamics::sphere::{LatLon, destination};
 use marsnet_dynamics::{Body, CartesianEom, EomError, PlanetRelative, Vehicle};
 use nalgebra::{SVector, Vector3, Vector6};
@@ -86,26 +87,37 @@ impl Samples {
     }
 }
 
-/// The integrated phases of the flight, sampled on one output grid.
-struct Flight {
+/// The integrated phases of the flight, sampled on one output grid, with the entry loads of
+/// every integrated step ([`LoadsMeter`]: each phase's steps with the equations that flew
+/// them).
+struct Flight<'a> {
     opts: Options<6>,
     samples: Samples,
+    meter: LoadsMeter<'a>,
 }
 
-impl Flight {
+impl<'a> Flight<'a> {
     /// Integrates one phase from `(t0, y0)` to `t_end` or a terminal event of `events`.
     fn fly(
         &mut self,
-        eom: &CartesianEom<'_>,
+        eom: &CartesianEom<'a>,
         (t0, y0): (f64, Vector6<f64>),
         t_end: f64,
         events: &[Event<'_, 6>],
         phase: Phase,
     ) -> Result<Solution<6>, IntegrationError<EomError>> {
         let samples = &mut self.samples;
+        let meter = &mut self.meter;
         integrate(eom, t0, y0, t_end, &self.opts, events, |seg| {
             samples.take_until(seg.t_end(), phase, |t| seg.eval(t));
+            meter.observe(eom, seg);
         })
+    }
+
+    /// The output samples and the loads of the phases flown.
+    fn finish(self) -> Result<(Samples, FlightLoads), EdlError> {
+        let loads = self.meter.finish().map_err(EdlError::Loads)?;
+        Ok((self.samples, loads))
     }
 }
 
@@ -136,7 +148,7 @@ fn stop_falling<'a, const N: usize>(
 /// output grid, the surface radius and the hypersonic (aeroshell) equations of motion.
 struct Start<'a> {
     air: Air<'a>,
-    flight: Flight,
+    flight: Flight<'a>,
     surface_r: f64,
     entry_eom: CartesianEom<'a>,
 }
@@ -159,6 +171,7 @@ impl<'a> Start<'a> {
                     next_k: 0,
                     raw: Vec::with_capacity(512),
                 },
+                meter: LoadsMeter::new(Heating::mars(config.aeroshell.nose_radius_m)),
             },
             surface_r: body.radius_m + config.sequence.surface_altitude_m,
             entry_eom: CartesianEom {
@@ -221,7 +234,8 @@ pub fn fly_no_chute(config: &EdlConfig, table: &DensityTable) -> Result<EdlTraje
     let sol = start.fly_entry(config, &[stop_falling("impact", &impact)])?;
     let t_impact = first_event_time(&sol, |t_s| EdlError::NoImpact { t_s })?;
     let air = start.air;
-    let mut raw = start.flight.samples.raw;
+    let (samples, loads) = start.flight.finish()?;
+    let mut raw = samples.raw;
     if raw.last().is_none_or(|s| s.0 < t_impact) {
         raw.push((t_impact, sol.y, Phase::Entry));
     }
@@ -245,6 +259,7 @@ pub fn fly_no_chute(config: &EdlConfig, table: &DensityTable) -> Result<EdlTraje
             lon_rad: pr.lon_rad,
         },
         touchdown_speed_m_s: pr.speed_m_s,
+        loads,
     })
 }
 
@@ -307,9 +322,9 @@ pub fn fly_edl(config: &EdlConfig, table: &DensityTable) -> Result<EdlTrajectory
     )?;
     let t_sep = first_event_time(&sol, |t_s| EdlError::NoSeparation { t_s })?;
 
-    // Phase 4: kinematic powered descent.
+    // Phase 4: kinematic powered descent (no aerodynamic load: the loads end at separation).
     let pd = PoweredDescentPath::new(config, t_sep, &sol.y)?;
-    let mut grid = flight.samples;
+    let (mut grid, loads) = flight.finish()?;
     grid.take_until(pd.t_touchdown, Phase::PoweredDescent, |t| {
         pd.inertial_state(t)
     });
@@ -341,6 +356,7 @@ pub fn fly_edl(config: &EdlConfig, table: &DensityTable) -> Result<EdlTrajectory
             lon_rad: td_pr.lon_rad,
         },
         touchdown_speed_m_s: td.1.norm(),
+        loads,
     })
 }
 

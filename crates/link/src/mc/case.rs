@@ -22,18 +22,24 @@
 //! * Events: the link at the case's own entry, parachute deploy, lander separation,
 //!   touchdown + 1 min and + 5 min; the minimum elevation over [TD, TD + 1 min] and
 //!   [TD, TD + 5 min] at 1 s.
+//! * Doppler: the case's one-way Doppler at each Earth station on the grid and at its events
+//!   ([`super::doppler`], the case's EDL entering at t_E + Δt_E).
+//! * Loads: the entry loads its EDL flight measured ([`crate::loads`]).
 
 use marsnet_atmosphere::dispersion::{DispersionError, DispersionModel};
 use marsnet_atmosphere::{AtmosphereError, DensityTable};
 use marsnet_dynamics::ephemeris::TabulatedEphemeris;
+use marsnet_dynamics::loads::FlightLoads;
 use marsnet_linkbudget::assets::flyby::Flyby;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::doppler::{McDoppler, References, StationCaseDoppler};
 use super::draws::{AtmosphereDraw, CaseDraws};
 use super::traces::{NO_SIGNAL_DBM, trailing_min};
 use crate::design::LinkDesign;
-use crate::edl::{EdlConfig, EdlError, EdlEvents, ParachuteTrigger, fly_edl};
+use crate::doppler::DopplerError;
+use crate::edl::{EdlConfig, EdlError, EdlEvents, EdlTrajectory, ParachuteTrigger, fly_edl};
 use crate::relay::{
     AssetGeometry, AssetPoint, Epoch, LinkSample, RelayAsset, RelayError, Transmitter, evaluate,
 };
@@ -61,6 +67,15 @@ pub enum CaseError {
         #[source]
         source: RelayError,
     },
+    /// Doppler predicts.
+    #[error("case {case}: Doppler predicts")]
+    Doppler {
+        /// Case index.
+        case: u64,
+        /// Cause.
+        #[source]
+        source: DopplerError,
+    },
     /// Atmosphere draw.
     #[error("case {case}: atmosphere draw")]
     Atmosphere {
@@ -84,6 +99,9 @@ pub enum SetupError {
     /// Antenna patterns or the tabulated station geometry.
     #[error("relay geometry")]
     Relay(#[from] RelayError),
+    /// The tabulated Earth stations of the Doppler predicts.
+    #[error("Doppler predicts")]
+    Doppler(#[from] DopplerError),
 }
 
 /// The outcome of one case: the record a shard stores and `merge` concatenates.
@@ -104,6 +122,10 @@ pub struct CaseResult {
     pub min_elevation_1min_deg: Vec<f64>,
     /// Per asset: minimum elevation over [TD, TD + 5 min], deg.
     pub min_elevation_5min_deg: Vec<f64>,
+    /// Per Earth station (design order): the Doppler predicts ([`super::doppler`]).
+    pub doppler: Vec<StationCaseDoppler>,
+    /// Entry loads of the case's flight ([`crate::loads`]).
+    pub loads: FlightLoads,
 }
 
 /// Everything the cases share: the nominal design with its ephemeris, the patterns, the
@@ -123,6 +145,8 @@ pub struct McSetup {
     /// Station asset points on a 1 s grid from `station_t0_s` (index by asset).
     station_points: Vec<Option<Vec<AssetPoint>>>,
     station_t0_s: f64,
+    /// The Doppler predicts' station tables and references.
+    doppler: McDoppler,
 }
 
 impl McSetup {
@@ -157,7 +181,9 @@ impl McSetup {
                 _ => Ok(None),
             })
             .collect::<Result<Vec<_>, _>>()?;
+        let doppler = McDoppler::new(&design, &eph, 4.0 * mc.entry_time_3sigma_s + 60.0)?;
         Ok(Self {
+            doppler,
             mc: mc.clone(),
             orbiters: sc.orbiters.len(),
             flybys: sc.flybys.len(),
@@ -175,6 +201,11 @@ impl McSetup {
     /// The nominal design the cases disperse.
     pub fn design(&self) -> &LinkDesign {
         &self.design
+    }
+
+    /// The Doppler set-up: station tables and the nominal and no-chute references.
+    pub fn doppler(&self) -> &McDoppler {
+        &self.doppler
     }
 
     /// The ephemeris and entry epoch of the run.
@@ -332,16 +363,22 @@ impl McSetup {
         }
     }
 
+    /// The dispersed EDL of case `case` with its draws `d`.
+    ///
+    /// # Errors
+    /// [`CaseError`]: the atmosphere draw, the EDL.
+    pub fn fly(&self, case: u64, d: &CaseDraws) -> Result<EdlTrajectory, CaseError> {
+        let table = self.table(case, &d.atmosphere)?;
+        fly_edl(&self.edl_config(d), &table).map_err(|source| CaseError::Edl { case, source })
+    }
+
     /// Run case `case`.
     ///
     /// # Errors
     /// [`CaseError`] naming the case.
     pub fn run_case(&self, case: u64) -> Result<CaseResult, CaseError> {
         let d = self.draws(case);
-        let table = self.table(case, &d.atmosphere)?;
-        let cfg = self.edl_config(&d);
-        let edl = fly_edl(&cfg, &table).map_err(|source| CaseError::Edl { case, source })?;
-        let track = LanderTrack::new(edl);
+        let track = LanderTrack::new(self.fly(case, &d)?);
         let rel = |source| CaseError::Relay { case, source };
         let assets = self.assets(&d).map_err(rel)?;
         let times = &self.design.times_s;
@@ -374,6 +411,16 @@ impl McSetup {
             at_events_dbm: Vec::with_capacity(assets.len()),
             min_elevation_1min_deg: Vec::with_capacity(assets.len()),
             min_elevation_5min_deg: Vec::with_capacity(assets.len()),
+            loads: track.edl.loads,
+            doppler: self
+                .doppler
+                .case(
+                    &self.eph,
+                    References::of(&self.design),
+                    &track.edl,
+                    self.entry_tdb_s + d.dt_entry_s,
+                )
+                .map_err(|source| CaseError::Doppler { case, source })?,
         };
         let mut rx = vec![0.0; times.len()];
         for (k, a) in assets.iter().enumerate() {

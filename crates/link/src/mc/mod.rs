@@ -9,14 +9,21 @@
 //!   events; minimum elevations. [`case::CaseResult`] is the per-case record of a shard.
 //! * [`results`] — event-time percentiles, the Table 3 metric table and the worst-case time
 //!   below threshold: the typed `results` of summary.json.
-//! * [`record`] — the per-case files cases.csv and case_traces.f32.
+//! * [`doppler`] — the Doppler predicts of a case at each Earth station (Figs. 17–19): the
+//!   station tables and references shared by the cases, and the per-case products.
+//! * [`doppler_results`] — their distribution over cases (summary.json `results.doppler`) and
+//!   percentile traces.
+//! * [`record`] — the per-case files cases.csv, case_traces.f32 and case_doppler.f32.
 //!
-//! Dependencies point one way: `draws`, `traces` ← `case` ← `results`, `record`.
+//! Dependencies point one way: `draws`, `traces`, `doppler` ← `case` ← `results`,
+//! `doppler_results`, `record`.
 //!
 //! Cases run on [`marsnet_stats::run_trials`]: any thread count and any sharding give the same
 //! per-case results, and the aggregates are computed from the cases ordered by index.
 
 pub mod case;
+pub mod doppler;
+pub mod doppler_results;
 pub mod draws;
 pub mod record;
 pub mod results;
@@ -49,5 +56,6 @@ pub fn results_of(sc: &LinkScenario, design: &LinkDesign, cases: &[CaseResult]) 
         .iter()
         .map(|a| a.asset.params.threshold_dbm)
         .collect();
-    results::results(sc, &names, &thr, &design.times_s, cases)
+    let doppler = doppler_results::doppler_results(design, sc.doppler.cases_drawn, cases);
+    results::results(sc, &names, &thr, &design.times_s, cases, doppler)
 }

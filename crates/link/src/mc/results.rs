@@ -18,9 +18,11 @@
 
 use std::collections::BTreeMap;
 
+use marsnet_dynamics::loads::LoadsStats;
 use serde::Serialize;
 
 use super::case::CaseResult;
+use super::doppler_results::McDopplerResults;
 use super::traces::{AssetTraces, NO_SIGNAL_DBM, percentile_traces};
 use crate::scenario::LinkScenario;
 
@@ -115,6 +117,10 @@ pub struct McResults {
     pub thresholds_dbm: BTreeMap<String, f64>,
     /// Per asset in scenario order: worst-case time below threshold.
     pub below_threshold: Vec<BelowThreshold>,
+    /// Doppler predicts per Earth station (issue 17; Figs. 17–19).
+    pub doppler: McDopplerResults,
+    /// Entry-load statistics over the cases (null with a non-finite load).
+    pub loads: Option<LoadsStats>,
 }
 
 /// Seconds of `times_s` at which `worst_dbm` is below `threshold_dbm` or `None` (no signal).
@@ -155,13 +161,15 @@ fn p1(v: &[f64]) -> Option<f64> {
 }
 
 /// The results of `cases` (ordered by case index) for the scenario's assets, with thresholds
-/// `thresholds_dbm` and names `names` in asset order, on `times_s`.
+/// `thresholds_dbm` and names `names` in asset order, on `times_s`; `doppler` the Doppler
+/// results of the same cases ([`super::doppler_results`]).
 pub fn results(
     sc: &LinkScenario,
     names: &[String],
     thresholds_dbm: &[f64],
     times_s: &[f64],
     cases: &[CaseResult],
+    doppler: McDopplerResults,
 ) -> McResults {
     let mc = &sc.mc;
     let col = |f: &dyn Fn(&CaseResult) -> f64| -> Vec<f64> { cases.iter().map(f).collect() };
@@ -239,5 +247,7 @@ pub fn results(
             helix: mc.beard_helix_db,
         },
         window_s: mc.window_s,
+        doppler,
+        loads: LoadsStats::of(cases.iter().map(|c| &c.loads)),
     }
 }

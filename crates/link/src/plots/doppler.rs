@@ -10,7 +10,6 @@ use std::path::Path;
 use marsnet_output::plot::{Chart, PlotError, RefLine, Rgb, Series, SeriesStyle, render_nonempty};
 
 use crate::design::LinkDesign;
-use crate::doppler::AssetDoppler;
 use crate::relay::AssetKind;
 
 /// Colour of the event lines.
@@ -90,18 +89,14 @@ pub fn doppler(dir: &Path, d: &LinkDesign) -> Result<(), PlotError> {
         dir,
         "doppler_relays",
     )?;
-    let difference = |a: &AssetDoppler| -> Vec<f64> {
-        a.nominal_hz
-            .iter()
-            .zip(&a.no_chute_hz)
-            .map(|(n, r)| n - r)
-            .collect()
-    };
     let diffs = p
         .assets
         .iter()
         .enumerate()
-        .map(|(i, a)| Series::line(a.name.clone(), pts(&difference(a), 1.0), Rgb::palette(i)))
+        .map(|(i, a)| {
+            let d = a.no_chute_difference_hz();
+            Series::line(a.name.clone(), pts(&d, 1.0), Rgb::palette(i))
+        })
         .collect();
     render_nonempty(
         &chart(

@@ -9,7 +9,7 @@ use marsnet_output::plot::{
 };
 
 use crate::mc::record::slug;
-use crate::mc::results::McResults;
+use crate::mc::results::{EventPercentiles, McResults};
 
 /// Consecutive `Some` runs of a trace as line pieces (no signal breaks the line).
 fn pieces(times: &[f64], v: &[Option<f64>]) -> Vec<Vec<(f64, f64)>> {
@@ -26,6 +26,11 @@ fn pieces(times: &[f64], v: &[Option<f64>]) -> Vec<Vec<(f64, f64)>> {
         out.push(cur);
     }
     out
+}
+
+/// The 1st–99th percentile band of an event's time over the cases, labelled `<name> 1-99 %`.
+pub fn event_band(e: &EventPercentiles, name: &str, color: Rgb) -> Band {
+    Band::vertical(e.p1_s, e.p99_s, format!("{name} 1-99 %"), color)
 }
 
 /// One figure per asset, `mc_<asset>.{svg,png}`.
@@ -72,18 +77,8 @@ pub fn mc(dir: &Path, r: &McResults) -> Result<(), PlotError> {
                 Rgb(200, 30, 30),
             )],
             bands: vec![
-                Band::vertical(
-                    e.parachute.p1_s,
-                    e.parachute.p99_s,
-                    "PD 1-99 %",
-                    Rgb(60, 60, 60),
-                ),
-                Band::vertical(
-                    e.lander_separation.p1_s,
-                    e.lander_separation.p99_s,
-                    "LS 1-99 %",
-                    Rgb(40, 160, 60),
-                ),
+                event_band(&e.parachute, "PD", Rgb(60, 60, 60)),
+                event_band(&e.lander_separation, "LS", Rgb(40, 160, 60)),
             ],
             ..Chart::default()
         };

@@ -1,5 +1,8 @@
-//! What the link integration tests share: quiet progress and a rayon pool of a given size.
+//! What the link integration tests share: quiet progress, a rayon pool of a given size and
+//! the finite-difference range-rate truth of the Doppler tests ([`doppler`]).
 #![allow(dead_code)]
+
+pub mod doppler;
 
 use marsnet_stats::ProgressOptions;
 
