@@ -144,7 +144,7 @@ fn cli_link_mc_three_shards_merged_equal_the_unsharded_run() {
     }
     for fig in ["", "_vs_nominal", "_vs_no_chute"] {
         let png = format!("mc_doppler_greenbank{fig}.png");
-        assert!(same.plots.iter().any(|p| *p == png), "missing plot {png}");
+        assert!(same.plots.contains(&png), "missing plot {png}");
     }
     // The Doppler summary (issue 17 contract) and the cases.csv columns appended after the
     // existing ones.
