@@ -79,6 +79,21 @@ impl CartesianEom<'_> {
         self.aero_with_conditions(r, v).map(|(a, _)| a)
     }
 
+    /// The right-hand side ṙ = v, v̇ = a_J2 + a_aero at state `y` and the flight conditions
+    /// of its aerodynamic term (both right-hand sides, [`CartesianEom`]'s and
+    /// [`RecordingEom`]'s, are this; inlined so that the conditions cost nothing unused).
+    #[inline(always)]
+    pub fn derivative_with_conditions(
+        &self,
+        y: &Vector6<f64>,
+    ) -> Result<(Vector6<f64>, Conditions), EomError> {
+        let r = Vector3::new(y[0], y[1], y[2]);
+        let v = Vector3::new(y[3], y[4], y[5]);
+        let (aero, conditions) = self.aero_with_conditions(&r, &v)?;
+        let a = gravity::acceleration(&self.body, &r) + aero;
+        Ok((Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z), conditions))
+    }
+
     /// [`Self::aero_acceleration`] and the flight conditions it was computed from. Always
     /// inlined: both right-hand sides are built on it, and an out-of-line call would return
     /// the conditions through memory on every evaluation.
@@ -174,12 +189,9 @@ impl OdeSystem<6> for RecordingEom<'_, '_> {
 
     #[inline]
     fn derivative(&self, _t: f64, y: &Vector6<f64>) -> Result<Vector6<f64>, EomError> {
-        let r = Vector3::new(y[0], y[1], y[2]);
-        let v = Vector3::new(y[3], y[4], y[5]);
-        let (aero, conditions) = self.eom.aero_with_conditions(&r, &v)?;
+        let (dy, conditions) = self.eom.derivative_with_conditions(y)?;
         self.latest.set(conditions);
-        let a = gravity::acceleration(&self.eom.body, &r) + aero;
-        Ok(Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z))
+        Ok(dy)
     }
 }
 
@@ -188,10 +200,26 @@ impl OdeSystem<6> for CartesianEom<'_> {
 
     #[inline]
     fn derivative(&self, _t: f64, y: &Vector6<f64>) -> Result<Vector6<f64>, EomError> {
-        let r = Vector3::new(y[0], y[1], y[2]);
-        let v = Vector3::new(y[3], y[4], y[5]);
-        let a = gravity::acceleration(&self.body, &r) + self.aero_acceleration(&r, &v)?;
-        Ok(Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z))
+        self.derivative_with_conditions(y).map(|(dy, _)| dy)
+    }
+}
+
+/// Equations of motion a flight integrates: a right-hand side and the [`CartesianEom`] it is
+/// built on (the body and atmosphere of the end-of-flight checks).
+pub trait CartesianFlight: OdeSystem<6, Error = EomError> {
+    /// The equations of motion.
+    fn equations(&self) -> &CartesianEom<'_>;
+}
+
+impl CartesianFlight for CartesianEom<'_> {
+    fn equations(&self) -> &CartesianEom<'_> {
+        self
+    }
+}
+
+impl CartesianFlight for RecordingEom<'_, '_> {
+    fn equations(&self) -> &CartesianEom<'_> {
+        self.eom
     }
 }
 

@@ -15,11 +15,9 @@
 use nalgebra::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
-use crate::eom::{CartesianEom, EomError};
+use crate::eom::{CartesianEom, CartesianFlight, EomError};
 use crate::frames::CartesianState;
-use crate::integrator::{
-    DenseSegment, Direction, Event, IntegrationError, OdeSystem, Options, integrate,
-};
+use crate::integrator::{DenseSegment, Direction, Event, IntegrationError, Options, integrate};
 
 /// Integration tolerances as a scenario gives them (units in the names).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -132,29 +130,17 @@ pub fn propagate_to(
 }
 
 /// Propagate forward from `(t0_s, x0)` until surface impact or periapsis passage, handing each
-/// accepted step to `observer`; `t_limit_s` bounds the search.
+/// accepted step to `observer`; `t_limit_s` bounds the search. `sys` is a [`CartesianEom`] or
+/// a [`crate::eom::RecordingEom`] of one (the same trajectory, bit for bit).
 pub fn fly_to_surface_with(
-    eom: &CartesianEom<'_>,
+    sys: &impl CartesianFlight,
     t0_s: f64,
     x0: CartesianState,
     t_limit_s: f64,
     tol: &Tolerances,
     observer: impl FnMut(&DenseSegment<6>),
 ) -> Result<Landing, TrajectoryError> {
-    fly_system_to_surface(eom, eom, t0_s, x0, t_limit_s, tol, observer)
-}
-
-/// The flight of [`fly_to_surface_with`], integrating `sys` (the equations `eom`, possibly
-/// wrapped).
-pub(crate) fn fly_system_to_surface<S: OdeSystem<6, Error = EomError>>(
-    sys: &S,
-    eom: &CartesianEom<'_>,
-    t0_s: f64,
-    x0: CartesianState,
-    t_limit_s: f64,
-    tol: &Tolerances,
-    observer: impl FnMut(&DenseSegment<6>),
-) -> Result<Landing, TrajectoryError> {
+    let eom = sys.equations();
     let radius = eom.body.radius_m;
     let impact = move |_t: f64, y: &Vector6<f64>| Vector3::new(y[0], y[1], y[2]).norm() - radius;
     let periapsis = |_t: f64, y: &Vector6<f64>| y[0] * y[3] + y[1] * y[4] + y[2] * y[5];

@@ -79,7 +79,7 @@ use serde::{Deserialize, Serialize};
 use crate::eom::{CartesianEom, Conditions, EomError, RecordingEom};
 use crate::frames::CartesianState;
 use crate::integrator::DenseSegment;
-use crate::trajectory::{Landing, Tolerances, TrajectoryError, fly_system_to_surface};
+use crate::trajectory::{Landing, Tolerances, TrajectoryError, fly_to_surface_with};
 use crate::vehicle::Vehicle;
 
 /// Standard gravity g0, m/s² (the unit of deceleration loads).
@@ -715,10 +715,10 @@ impl<'a> LoadsMeter<'a> {
     }
 }
 
-/// [`fly_to_surface_with`](crate::trajectory::fly_to_surface_with) measuring the flight's entry loads with `meter` (the fast path of
+/// [`fly_to_surface_with`] measuring the flight's entry loads with `meter` (the fast path of
 /// [`LoadsMeter::observe_recorded`]: the equations record their flight conditions, so the
 /// meter evaluates no atmosphere of its own). The trajectory is bit for bit that of
-/// [`fly_to_surface_with`](crate::trajectory::fly_to_surface_with).
+/// [`fly_to_surface_with`].
 pub fn fly_to_surface_metered<'a>(
     eom: &CartesianEom<'a>,
     t0_s: f64,
@@ -728,7 +728,7 @@ pub fn fly_to_surface_metered<'a>(
     meter: &mut LoadsMeter<'a>,
 ) -> Result<Landing, TrajectoryError> {
     let rec = RecordingEom::new(eom);
-    fly_system_to_surface(&rec, eom, t0_s, x0, t_limit_s, tol, |seg| {
+    fly_to_surface_with(&rec, t0_s, x0, t_limit_s, tol, |seg| {
         meter.observe_recorded(&rec, seg)
     })
 }
