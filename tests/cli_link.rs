@@ -185,7 +185,7 @@ fn cli_link_mc_three_shards_merged_equal_the_unsharded_run() {
     ] {
         assert_numbers(&loads[key], key, &["mean", "p99", "max"]);
     }
-    assert_eq!(loads["cases"], 30);
+    assert_eq!(loads["flights"], 30, "one flight per case");
     assert!(!same.plots.is_empty());
     assert_eq!(text(&whole.stdout), text(&merged.stdout), "report");
     // The shard folders hold the engine's manifest and records.
