@@ -69,32 +69,32 @@ const RESAMPLE: usize = 2048;
 #[test]
 fn crosscheck_python_loads_scipy_dop853_default_tolerances() {
     let sc = common::cerberus();
-    compare(
-        "crosscheck_python_loads_scipy_dop853_default_tolerances",
-        &sc,
-        Truth::Scipy,
-        RADIAL_ERROR_DEFAULT_M,
-    );
+    compare(Run {
+        test: "crosscheck_python_loads_scipy_dop853_default_tolerances",
+        scenario: &sc,
+        truth_of: Truth::Scipy,
+        radial_error_m: RADIAL_ERROR_DEFAULT_M,
+    });
 }
 
 #[test]
 fn crosscheck_python_loads_scipy_dop853_tight_tolerances() {
-    compare(
-        "crosscheck_python_loads_scipy_dop853_tight_tolerances",
-        &tight(),
-        Truth::Scipy,
-        RADIAL_ERROR_TIGHT_M,
-    );
+    compare(Run {
+        test: "crosscheck_python_loads_scipy_dop853_tight_tolerances",
+        scenario: &tight(),
+        truth_of: Truth::Scipy,
+        radial_error_m: RADIAL_ERROR_TIGHT_M,
+    });
 }
 
 #[test]
 fn crosscheck_amat_loads_tight_tolerances() {
-    compare(
-        "crosscheck_amat_loads_tight_tolerances",
-        &tight(),
-        Truth::Amat,
-        RADIAL_ERROR_TIGHT_M,
-    );
+    compare(Run {
+        test: "crosscheck_amat_loads_tight_tolerances",
+        scenario: &tight(),
+        truth_of: Truth::Amat,
+        radial_error_m: RADIAL_ERROR_TIGHT_M,
+    });
 }
 
 /// The default scenario at the tolerances of the sweep cross-check's tight run.
@@ -174,7 +174,22 @@ fn heat_load_quadratures(models: &Models) -> (f64, f64) {
     (trapezoid / 1e4, resampled / 1e4)
 }
 
-fn compare(test: &'static str, sc: &TargetScenario, truth_of: Truth, radial_error_m: f64) {
+/// One cross-check run: the harness test name, the scenario flown, the truth compared with
+/// and the radial position error allowed for the integration (m).
+struct Run<'s> {
+    test: &'static str,
+    scenario: &'s TargetScenario,
+    truth_of: Truth,
+    radial_error_m: f64,
+}
+
+fn compare(run: Run<'_>) {
+    let Run {
+        test,
+        scenario: sc,
+        truth_of,
+        radial_error_m,
+    } = run;
     let reference: Value = serde_json::from_str(REFERENCE).expect("reference JSON");
     let scipy = &reference["scipy_dop853"];
     let models = sc.models().expect("models");
