@@ -7,7 +7,14 @@ use marsnet_scenario::Override;
 
 /// Mars mission analysis: probe-network jettison targeting, TCM delivery analysis, EDL relay links.
 #[derive(Debug, Parser)]
-#[command(name = "marsnet", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "marsnet",
+    version,
+    about,
+    long_about = None,
+    propagate_version = true,
+    after_long_help = COMMAND_LIST
+)]
 pub struct Cli {
     /// Worker threads, 1 to 1024 (default: all cores).
     #[arg(long, global = true, value_name = "N", value_parser = parse_threads)]
@@ -54,7 +61,32 @@ pub enum Command {
         #[command(subcommand)]
         action: Option<ScenariosAction>,
     },
+    /// Print shell completions on stdout, e.g. `marsnet completions bash >
+    /// ~/.local/share/bash-completion/completions/marsnet`.
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// Print the man page (roff) on stdout, e.g. `marsnet man | man -l -` or
+    /// `marsnet man tcm mc > marsnet-tcm-mc.1`.
+    Man {
+        /// A command's words (`target`, `tcm mc`, ...); none for marsnet(1) itself.
+        #[arg(value_name = "COMMAND")]
+        command: Vec<String>,
+    },
 }
+
+/// Every command line, for `marsnet --help` and the man page.
+const COMMAND_LIST: &str = "\
+Commands:
+  marsnet target sweep | design | mc     probe-network delivery (Albert & Schaub)
+  marsnet tcm design | mc                TCM delivery analysis (Raofi, Phoenix)
+  marsnet link design | mc               EDL relay links (Wallace et al., InSight)
+  marsnet merge DIR... --out DIR         shards of one Monte Carlo run into the whole run
+  marsnet scenarios [show NAME]          the embedded scenarios
+  marsnet completions SHELL              shell completions (bash, zsh, fish, powershell, elvish)
+  marsnet man [COMMAND...]               the man page (roff) of marsnet or of one command";
 
 /// `marsnet scenarios` actions.
 #[derive(Debug, Subcommand)]

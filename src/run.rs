@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use marsnet_engine::{EngineError, Finished, RunRequest, Study};
+use marsnet_engine::{EngineError, Finished, RunRequest};
 
 use crate::exit::Failure;
 use crate::ui::Ui;
@@ -17,40 +17,21 @@ pub fn failure(e: EngineError) -> Failure {
     }
 }
 
-/// Print the report on stdout; a closed pipe (`marsnet ... | head`) ends quietly.
-fn print_report(text: &str) -> Result<(), Failure> {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
-        Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(Failure::Analysis(
-            anyhow::Error::from(e).context("writing the report to stdout"),
-        )),
-    }
-}
-
 fn finished(f: &Finished, ui: &Ui) -> Result<(), Failure> {
-    print_report(&f.report)?;
+    crate::ui::write_stdout(f.report.as_bytes(), "the report")?;
     ui.note(format!("wrote {}", f.dir.display()));
     ui.report_files(&f.dir);
     Ok(())
 }
 
-/// Run `study` through the engine, then print its report (the outputs are committed first).
-pub fn execute<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<(), Failure> {
-    let f = marsnet_engine::run(study, req, &ui.engine()).map_err(failure)?;
+/// Run `command` through the engine, then print its report (the outputs are committed first).
+pub fn execute(command: &str, req: &RunRequest, ui: &Ui) -> Result<(), Failure> {
+    let f = crate::studies::run(command, req, &ui.engine()).map_err(failure)?;
     finished(&f, ui)
 }
 
-/// Merge the shard folders of a `study` run, then print its report.
-pub fn merged<S: Study>(
-    study: &S,
-    dirs: &[PathBuf],
-    out: &Path,
-    force: bool,
-    ui: &Ui,
-) -> Result<(), Failure> {
-    let f = marsnet_engine::merge(study, dirs, out, force, &ui.engine()).map_err(failure)?;
+/// Merge the shard folders of one run, then print its report.
+pub fn merged(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<(), Failure> {
+    let f = crate::studies::merge(dirs, out, force, &ui.engine()).map_err(failure)?;
     finished(&f, ui)
 }

@@ -1,4 +1,19 @@
-//! Notes on stderr, honouring --quiet and -v.
+//! Notes on stderr, honouring --quiet and -v; what a command prints on stdout.
+
+use crate::exit::Failure;
+
+/// Write `what` on stdout; a closed pipe (`marsnet ... | head`) ends quietly.
+pub fn write_stdout(bytes: &[u8], what: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(bytes).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure::Analysis(
+            anyhow::Error::from(e).context(format!("writing {what} to stdout")),
+        )),
+    }
+}
 
 /// What the user asked to see on stderr.
 #[derive(Debug, Clone, Copy)]

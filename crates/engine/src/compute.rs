@@ -57,7 +57,9 @@ pub fn compute<S: Study>(
     ctx: &Context<'_, S::Scenario>,
 ) -> Result<Computed<S>, StudyError> {
     let plan = plan::<S>(ctx.scenario)?;
+    ctx.check_cancel()?;
     let design = study.design(ctx)?;
+    ctx.check_cancel()?;
     let run = Run::<S> {
         scenario: ctx.scenario,
         design: &design,
@@ -66,11 +68,15 @@ pub fn compute<S: Study>(
         Some(p) => {
             let indices = ctx.shard.trials(p.trials);
             let progress = ctx.progress(S::INFO.label());
-            let records = run_trials(&indices, &progress, |i| study.trial(run, p.seed, i))?;
+            let records = run_trials(&indices, &progress, |i| {
+                ctx.check_cancel()?;
+                study.trial(run, p.seed, i)
+            })?;
             (indices, records)
         }
         None => (Vec::new(), Vec::new()),
     };
+    ctx.check_cancel()?;
     let results = study.results(run, &records)?;
     Ok(Computed {
         plan,

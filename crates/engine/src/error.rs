@@ -30,6 +30,9 @@ pub enum StudyError {
     /// An output file could not be written (exit 1).
     #[error("writing outputs")]
     Output(#[source] Cause),
+    /// The caller asked the run to stop ([`crate::Context::cancel`]); nothing was written.
+    #[error("interrupted; no output was written")]
+    Interrupted,
 }
 
 impl StudyError {
@@ -57,6 +60,11 @@ impl StudyError {
     /// Whether the input is at fault (exit 2).
     pub fn is_input(&self) -> bool {
         matches!(self, Self::Input { .. })
+    }
+
+    /// Whether the run was interrupted by its caller.
+    pub fn is_interrupted(&self) -> bool {
+        matches!(self, Self::Interrupted)
     }
 }
 
@@ -127,5 +135,18 @@ impl EngineError {
             Self::Study { source, .. } => source.is_input(),
             Self::Mcap(_) | Self::Summary(_) => false,
         }
+    }
+
+    /// Whether the run was interrupted by its caller ([`RunRequest::cancel`]).
+    ///
+    /// [`RunRequest::cancel`]: crate::RunRequest::cancel
+    pub fn is_interrupted(&self) -> bool {
+        matches!(
+            self,
+            Self::Study {
+                source: StudyError::Interrupted,
+                ..
+            }
+        )
     }
 }

@@ -291,6 +291,7 @@ pub fn merge<S: Study>(
         scenario_name: &loaded.name,
         shard: Shard::whole(),
         progress: !ui.quiet,
+        cancel: None,
     };
     let err = study_error(&info);
     let design = study.design(&ctx).map_err(&err)?;

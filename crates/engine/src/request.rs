@@ -1,6 +1,8 @@
 //! What the command line asks of a run.
 
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 use marsnet_scenario::Override;
 use marsnet_stats::Shard;
@@ -35,6 +37,10 @@ pub struct RunRequest {
     pub seed: Option<u64>,
     /// `--shard K/N`.
     pub shard: Option<Shard>,
+    /// Raised by the caller to stop the run (a Python caller's Ctrl-C): the engine stops after
+    /// the trial or step in progress, writes nothing and returns an interrupted error
+    /// ([`crate::EngineError::is_interrupted`]).
+    pub cancel: Option<Arc<AtomicBool>>,
 }
 
 /// What the user asked to see on stderr.

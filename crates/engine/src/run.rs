@@ -125,10 +125,12 @@ pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, E
         scenario_name: &loaded.name,
         shard,
         progress: !ui.quiet,
+        cancel: req.cancel.as_deref(),
     };
     ui.note(study.announce(&ctx));
     let started = Instant::now();
     let c = compute(study, &ctx).map_err(study_error(&info))?;
+    ctx.check_cancel().map_err(study_error(&info))?;
     let shard_part = match c.plan {
         Some(p) if shard != Shard::whole() => Some(ShardPart {
             shard,

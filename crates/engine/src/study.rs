@@ -1,5 +1,7 @@
 //! The [`Study`] trait: what an analysis declares and provides to the engine.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use marsnet_scenario::Validate;
 use marsnet_stats::{ProgressOptions, Shard};
 use serde::Serialize;
@@ -96,6 +98,9 @@ pub struct Context<'a, Sc> {
     pub shard: Shard,
     /// Whether progress bars may be drawn (they are drawn only on a terminal).
     pub progress: bool,
+    /// When set and raised, the run stops after the trial or step in progress
+    /// ([`StudyError::Interrupted`]); nothing is written.
+    pub cancel: Option<&'a AtomicBool>,
 }
 
 impl<'a, Sc> Context<'a, Sc> {
@@ -106,6 +111,18 @@ impl<'a, Sc> Context<'a, Sc> {
             scenario_name: "",
             shard: Shard::whole(),
             progress: false,
+            cancel: None,
+        }
+    }
+
+    /// [`StudyError::Interrupted`] when the run was asked to stop.
+    ///
+    /// # Errors
+    /// When [`Self::cancel`] is raised.
+    pub fn check_cancel(&self) -> Result<(), crate::StudyError> {
+        match self.cancel {
+            Some(flag) if flag.load(Ordering::Relaxed) => Err(StudyError::Interrupted),
+            _ => Ok(()),
         }
     }
 

@@ -1,0 +1,137 @@
+//! The catalogue: every analysis marsnet runs, by its command name (`target mc`, ...). The
+//! command line and the Python module dispatch through it, so a command means the same study
+//! from both doors.
+
+use std::path::{Path, PathBuf};
+
+use marsnet_engine::{EngineError, Finished, RunRequest, Study, StudyInfo, Ui};
+use marsnet_link::study as link;
+use marsnet_probes::study as target;
+use marsnet_tcm::study as tcm;
+
+/// Every command name, in the order `--help` lists them.
+pub const COMMANDS: [&str; 7] = [
+    "target sweep",
+    "target design",
+    "target mc",
+    "tcm design",
+    "tcm mc",
+    "link design",
+    "link mc",
+];
+
+/// What a caller does with the study a command names (the studies are different types).
+pub trait Visit {
+    /// The visit's answer.
+    type Output;
+    /// Called with the named study.
+    fn visit<S: Study>(self, study: &S) -> Self::Output;
+}
+
+/// Call `v` with the study `command` names.
+///
+/// # Errors
+/// [`EngineError::Usage`] for a name that is not one of [`COMMANDS`], listing them.
+pub fn with_study<V: Visit>(command: &str, v: V) -> Result<V::Output, EngineError> {
+    let words: Vec<&str> = command.split_whitespace().collect();
+    Ok(match words.as_slice() {
+        ["target", "sweep"] => v.visit(&target::Sweep),
+        ["target", "design"] => v.visit(&target::Design),
+        ["target", "mc"] => v.visit(&target::Mc),
+        ["tcm", "design"] => v.visit(&tcm::Design),
+        ["tcm", "mc"] => v.visit(&tcm::Mc),
+        ["link", "design"] => v.visit(&link::Design),
+        ["link", "mc"] => v.visit(&link::Mc),
+        _ => {
+            return Err(EngineError::Usage(format!(
+                "unknown command `{command}`; the commands are {}",
+                COMMANDS.join(", ")
+            )));
+        }
+    })
+}
+
+/// The [`StudyInfo`] of `command` (its trial label, whether it has trials).
+///
+/// # Errors
+/// As [`with_study`].
+pub fn info(command: &str) -> Result<StudyInfo, EngineError> {
+    struct Info;
+    impl Visit for Info {
+        type Output = StudyInfo;
+        fn visit<S: Study>(self, _: &S) -> StudyInfo {
+            S::INFO
+        }
+    }
+    with_study(command, Info)
+}
+
+/// Run `command` as `req` asks (on the current rayon pool) and commit its outputs.
+///
+/// # Errors
+/// [`EngineError`]: an unknown command, a bad scenario or flag, a failed analysis.
+pub fn run(command: &str, req: &RunRequest, ui: &Ui) -> Result<Finished, EngineError> {
+    struct Go<'a>(&'a RunRequest, &'a Ui);
+    impl Visit for Go<'_> {
+        type Output = Result<Finished, EngineError>;
+        fn visit<S: Study>(self, study: &S) -> Self::Output {
+            marsnet_engine::run(study, self.0, self.1)
+        }
+    }
+    with_study(command, Go(req, ui))?
+}
+
+/// Merge the shard folders `dirs` of one run into `out`: the first shard's manifest names the
+/// study; the engine verifies every shard and writes the files of the unsharded run.
+///
+/// # Errors
+/// [`EngineError`]: no folders, a shard of a study without merge, shards that do not form one
+/// run.
+pub fn merge(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<Finished, EngineError> {
+    struct Merge<'a>(&'a [PathBuf], &'a Path, bool, &'a Ui);
+    impl Visit for Merge<'_> {
+        type Output = Result<Finished, EngineError>;
+        fn visit<S: Study>(self, study: &S) -> Self::Output {
+            marsnet_engine::merge(study, self.0, self.1, self.2, self.3)
+        }
+    }
+    let Some(first) = dirs.first() else {
+        return Err(EngineError::Usage("merge needs shard folders".into()));
+    };
+    let m = marsnet_engine::read_manifest(first)?;
+    if info(&m.command).is_ok_and(|i| i.trials.is_some()) {
+        with_study(&m.command, Merge(dirs, out, force, ui))?
+    } else {
+        Err(EngineError::Usage(format!(
+            "`{}` is a shard of `{}`, which has no merge (only `target mc`, `tcm mc` and `link mc`)",
+            first.display(),
+            m.command
+        )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_command_names_its_study() {
+        for c in COMMANDS {
+            assert_eq!(info(c).expect(c).name(), c);
+        }
+        let e = info("target flyby").expect_err("unknown");
+        assert!(e.to_string().contains("target mc"), "{e}");
+        assert!(e.is_input());
+    }
+
+    #[test]
+    fn only_monte_carlo_commands_have_trials() {
+        for c in COMMANDS {
+            assert_eq!(
+                info(c).expect(c).trials.is_some(),
+                c.ends_with(" mc"),
+                "{c}"
+            );
+        }
+    }
+}
