@@ -23,12 +23,20 @@ impl Failure {
         let e = match self {
             Failure::Input(e) | Failure::Analysis(e) => e,
         };
-        let mut s = format!("error: {e}");
-        for cause in e.chain().skip(1) {
-            s.push_str(&format!("\n  caused by: {cause}"));
-        }
-        s
+        format!("error: {}", error_chain(e.as_ref()))
     }
+}
+
+/// `e` and its causes, one readable message: the error, then a `  caused by: …` line per
+/// cause (what the binary prints after `error: `, and a Python exception's text).
+pub fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut s = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        s.push_str(&format!("\n  caused by: {c}"));
+        cause = c.source();
+    }
+    s
 }
 
 impl From<anyhow::Error> for Failure {

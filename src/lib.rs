@@ -15,8 +15,10 @@ use std::ffi::OsString;
 
 use clap::Parser;
 
+pub use crate::cli::MAX_THREADS;
 use crate::cli::{Cli, Command};
 use crate::exit::Failure;
+pub use crate::exit::error_chain;
 
 /// Run the command line `args` (the program name first) as the `marsnet` binary does: print
 /// the report, notes and errors, and return the process exit code (0 success, 1 analysis

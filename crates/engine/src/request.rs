@@ -4,7 +4,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-use marsnet_scenario::Override;
+use marsnet_scenario::{Override, ScenarioError, Source, embedded_for};
 use marsnet_stats::Shard;
 
 /// Which scenario a run takes.
@@ -17,6 +17,25 @@ pub enum ScenarioChoice {
     Embedded(String),
     /// A scenario file (`--config FILE`).
     File(PathBuf),
+}
+
+impl ScenarioChoice {
+    /// The scenario text this choice names for `command` (`target`, `tcm`, `link`): the file,
+    /// the embedded scenario (refused when it belongs to another command), or the command's
+    /// own default.
+    ///
+    /// # Errors
+    /// An unreadable file, an unknown embedded name or one of another command.
+    pub fn source(&self, command: &str) -> Result<Source, ScenarioError> {
+        match self {
+            Self::File(path) => Source::from_path(path),
+            Self::Embedded(name) => Source::embedded(name, command),
+            Self::Default => {
+                let name = embedded_for(command).map_or(command, |e| e.name);
+                Source::embedded(name, command)
+            }
+        }
+    }
 }
 
 /// A run as the command line asks for it.

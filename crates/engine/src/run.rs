@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use marsnet_output::{McapLog, OutputDir, RunInfo, RunMetadata, sha256_hex};
-use marsnet_scenario::{Override, Source, embedded_for, load};
+use marsnet_scenario::{Override, load};
 use marsnet_stats::Shard;
 
 use crate::compute::{compute, plan};
@@ -13,7 +13,7 @@ use crate::error::EngineError;
 use crate::manifest::{MANIFEST_FILE, MANIFEST_FORMAT, ShardManifest};
 use crate::outputs::Outputs;
 use crate::records::{self, RECORDS_FILE};
-use crate::request::{RunRequest, ScenarioChoice, Ui};
+use crate::request::{RunRequest, Ui};
 use crate::study::{Context, Done, Study, StudyInfo};
 
 /// A committed run.
@@ -70,17 +70,6 @@ fn overrides(info: &StudyInfo, req: &RunRequest) -> Result<Vec<Override>, Engine
     Ok(all)
 }
 
-fn source(info: &StudyInfo, choice: &ScenarioChoice) -> Result<Source, EngineError> {
-    Ok(match choice {
-        ScenarioChoice::File(path) => Source::from_path(path)?,
-        ScenarioChoice::Embedded(name) => Source::embedded(name, info.command)?,
-        ScenarioChoice::Default => {
-            let name = embedded_for(info.command).map_or(info.command, |e| e.name);
-            Source::embedded(name, info.command)?
-        }
-    })
-}
-
 pub(crate) fn study_error(info: &StudyInfo) -> impl Fn(crate::StudyError) -> EngineError + '_ {
     move |source| EngineError::Study {
         command: info.name(),
@@ -96,7 +85,7 @@ pub(crate) fn study_error(info: &StudyInfo) -> impl Fn(crate::StudyError) -> Eng
 /// analysis (exit 1). Nothing is left at `--out` on failure.
 pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, EngineError> {
     let info = S::INFO;
-    let loaded = load::<S::Scenario>(&source(&info, &req.scenario)?, &overrides(&info, req)?)?;
+    let loaded = load::<S::Scenario>(&req.scenario.source(info.command)?, &overrides(&info, req)?)?;
     let plan = plan::<S>(&loaded.scenario).map_err(study_error(&info))?;
     let shard = req.shard.unwrap_or_else(Shard::whole);
     // Without --out, the default folder is marsnet's own: a previous run there (marked) is
