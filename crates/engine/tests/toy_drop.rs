@@ -237,12 +237,17 @@ fn toy_drop_cancelled_run_is_interrupted_and_writes_nothing() {
     std::fs::write(&cfg, "trials = 100\n").expect("write");
     let out = tmp.path().join("run");
     let req = RunRequest {
-        cancel: Some(std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true))),
+        cancel: Some(std::sync::Arc::new(std::sync::atomic::AtomicBool::new(
+            true,
+        ))),
         ..request(&cfg, out.clone(), None)
     };
     let e = run(&ToyDrop, &req, &Ui::default()).expect_err("cancelled");
     assert!(e.is_interrupted() && !e.is_input(), "{e:?}");
     assert!(!out.exists(), "no output folder");
-    let names: Vec<_> = std::fs::read_dir(tmp.path()).expect("ls").flatten().collect();
+    let names: Vec<_> = std::fs::read_dir(tmp.path())
+        .expect("ls")
+        .flatten()
+        .collect();
     assert_eq!(names.len(), 1, "only the scenario file: {names:?}");
 }

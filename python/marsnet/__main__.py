@@ -1,0 +1,5 @@
+"""``python -m marsnet ...``: the ``marsnet`` command."""
+
+from ._cli import main
+
+main()
