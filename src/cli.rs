@@ -43,6 +43,10 @@ pub enum Command {
     /// (Wallace et al., InSight 2018).
     #[command(subcommand)]
     Link(LinkCommand),
+    /// Run an analysis over a grid of scenario values and collect result metrics per point:
+    /// `marsnet trade tcm mc --vary 'tcm[TCM-1].time=["L+5d","L+15d"]' --metric
+    /// total_dv_m_s.p99`, or a study file's `[trade]` table with `--config FILE`.
+    Trade(TradeArgs),
     /// Combine the output directories of the shards of one Monte Carlo run into the result of
     /// the unsharded run.
     Merge {
@@ -83,7 +87,9 @@ Commands:
   marsnet target sweep | design | mc     probe-network delivery (Albert & Schaub)
   marsnet tcm design | mc                TCM delivery analysis (Raofi, Phoenix)
   marsnet link design | mc               EDL relay links (Wallace et al., InSight)
-  marsnet merge DIR... --out DIR         shards of one Monte Carlo run into the whole run
+  marsnet trade COMMAND --vary K=V... --metric PATH...   an analysis over a grid of values
+  marsnet trade --config STUDY.toml      the same from a study file's [trade] table
+  marsnet merge DIR... --out DIR         shards of one Monte Carlo run or trade into the whole
   marsnet scenarios [show NAME]          the embedded scenarios
   marsnet completions SHELL              shell completions (bash, zsh, fish, powershell, elvish)
   marsnet man [COMMAND...]               the man page (roff) of marsnet or of one command";
@@ -192,6 +198,54 @@ pub struct LinkMcArgs {
     /// Seed and shard.
     #[command(flatten)]
     pub mc: McFlags,
+}
+
+/// `marsnet trade` flags.
+#[derive(Debug, Args)]
+pub struct TradeArgs {
+    /// The analysis command of every point, e.g. `tcm mc` (not with --config).
+    #[arg(value_name = "COMMAND")]
+    pub command: Vec<String>,
+    /// A study file with a `[trade]` table (command, scenario or config, set, trials, seed,
+    /// vary, metrics); --set then overrides its keys, e.g. --set trade.trials=500.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// The points' embedded scenario (default: the command's own).
+    #[arg(long, value_name = "NAME", conflicts_with = "scenario_file")]
+    pub scenario: Option<String>,
+    /// The points' scenario file.
+    #[arg(long, value_name = "FILE")]
+    pub scenario_file: Option<PathBuf>,
+    /// A varied key: KEY=[v1, v2, ...] or KEY=FROM..TO:COUNT (repeatable: a grid). An element
+    /// of an array of tables by name or index: tcm[TCM-1].time.
+    #[arg(long, value_name = "KEY=VALUES", value_parser = parse_vary)]
+    pub vary: Vec<marsnet_trade::Vary>,
+    /// A metric: a path into each point's summary.json results, e.g. total_dv_m_s.p99,
+    /// tcms[TCM-6].dv_m_s.p99 (repeatable).
+    #[arg(long, value_name = "PATH")]
+    pub metric: Vec<String>,
+    /// Override a key of every point's scenario (of the study file with --config).
+    #[arg(long = "set", value_name = "KEY=VALUE", value_parser = parse_override)]
+    pub overrides: Vec<Override>,
+    /// The points' trial count (--trials/--samples/--cases of the command).
+    #[arg(long, value_name = "N")]
+    pub trials: Option<u64>,
+    /// The points' seed.
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Run only shard K of N of the points; combine with `marsnet merge`.
+    #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+    pub shard: Option<marsnet_stats::Shard>,
+    /// Output directory (default: marsnet-out/trade).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Replace a non-empty --out that marsnet wrote.
+    #[arg(long)]
+    pub force: bool,
+}
+
+fn parse_vary(s: &str) -> Result<marsnet_trade::Vary, String> {
+    s.parse()
 }
 
 fn parse_shard(s: &str) -> Result<marsnet_stats::Shard, String> {

@@ -1,9 +1,9 @@
-//! Dispatch: each subcommand is one study of the catalogue ([`crate::studies`]), run or
+//! Dispatch: each subcommand is one study of the catalogue ([`marsnet_catalog`]), run or
 //! merged by the engine.
 
 use marsnet_engine::{RunRequest, ScenarioChoice};
 
-use crate::cli::{LinkCommand, McFlags, RunArgs, TargetCommand, TcmCommand};
+use crate::cli::{LinkCommand, McFlags, RunArgs, TargetCommand, TcmCommand, TradeArgs};
 use crate::exit::Failure;
 use crate::run::execute;
 use crate::ui::Ui;
@@ -49,4 +49,44 @@ pub fn link(cmd: &LinkCommand, ui: &Ui) -> Result<(), Failure> {
         LinkCommand::Design(a) => execute("link design", &request(a, None, None), ui),
         LinkCommand::Mc(a) => execute("link mc", &request(&a.run, a.cases, Some(&a.mc)), ui),
     }
+}
+
+/// `marsnet trade ...`: a study file (`--config`, `--set` overriding its keys), or the trade
+/// described by the flags (`--set` overriding the points' scenario).
+pub fn trade(a: &TradeArgs, ui: &Ui) -> Result<(), Failure> {
+    let described = !a.command.is_empty() || !a.vary.is_empty() || !a.metric.is_empty();
+    let (scenario, overrides) = match &a.config {
+        Some(_) if described => {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "marsnet trade: describe the trade in the study file or with COMMAND --vary --metric, not both"
+            )));
+        }
+        Some(file) => (
+            ScenarioChoice::File(file.clone()),
+            marsnet_trade::study_file_overrides(&a.overrides, a.trials, a.seed),
+        ),
+        None => {
+            let trade = marsnet_trade::TradeScenario {
+                command: a.command.join(" "),
+                scenario: a.scenario.clone(),
+                config: a.scenario_file.as_ref().map(|p| p.display().to_string()),
+                set: a.overrides.iter().map(|o| o.arg.clone()).collect(),
+                trials: a.trials,
+                seed: a.seed,
+                vary: a.vary.clone(),
+                metrics: a.metric.clone(),
+            };
+            let choice = trade.choice().map_err(|e| Failure::Analysis(e.into()))?;
+            (choice, Vec::new())
+        }
+    };
+    let req = RunRequest {
+        scenario,
+        overrides,
+        out: a.out.clone(),
+        force: a.force,
+        shard: a.shard,
+        ..RunRequest::default()
+    };
+    execute("trade", &req, ui)
 }

@@ -1,6 +1,6 @@
 //! `marsnet`: the command-line front end as a library, so that the `marsnet` binary and the
 //! Python package's `marsnet` command are one program. Thin: arguments, I/O and dispatch
-//! ([`studies`]); the analyses live in the library crates under `crates/`.
+//! ([`marsnet_catalog`]); the analyses live in the library crates under `crates/`.
 
 mod cli;
 mod commands;
@@ -8,7 +8,6 @@ mod exit;
 mod help;
 mod run;
 mod scenarios;
-pub mod studies;
 mod ui;
 
 use std::ffi::OsString;
@@ -18,7 +17,6 @@ use clap::Parser;
 pub use crate::cli::MAX_THREADS;
 use crate::cli::{Cli, Command};
 use crate::exit::Failure;
-pub use crate::exit::error_chain;
 
 /// Run the command line `args` (the program name first) as the `marsnet` binary does: print
 /// the report, notes and errors, and return the process exit code (0 success, 1 analysis
@@ -74,6 +72,7 @@ fn dispatch(cli: &Cli, ui: &ui::Ui) -> Result<(), Failure> {
         Command::Tcm(cmd) => commands::tcm(cmd, ui),
         Command::Link(cmd) => commands::link(cmd, ui),
         Command::Scenarios { action } => scenarios::run(action),
+        Command::Trade(a) => commands::trade(a, ui),
         Command::Merge { dirs, out, force } => run::merged(dirs, out, *force, ui),
         Command::Completions { shell } => help::completions(*shell),
         Command::Man { command } => help::man(command),

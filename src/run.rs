@@ -26,12 +26,12 @@ fn finished(f: &Finished, ui: &Ui) -> Result<(), Failure> {
 
 /// Run `command` through the engine, then print its report (the outputs are committed first).
 pub fn execute(command: &str, req: &RunRequest, ui: &Ui) -> Result<(), Failure> {
-    let f = crate::studies::run(command, req, &ui.engine()).map_err(failure)?;
+    let f = marsnet_catalog::run(command, req, &ui.engine()).map_err(failure)?;
     finished(&f, ui)
 }
 
 /// Merge the shard folders of one run, then print its report.
 pub fn merged(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<(), Failure> {
-    let f = crate::studies::merge(dirs, out, force, &ui.engine()).map_err(failure)?;
+    let f = marsnet_catalog::merge(dirs, out, force, &ui.engine()).map_err(failure)?;
     finished(&f, ui)
 }

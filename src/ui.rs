@@ -49,22 +49,7 @@ impl Ui {
 
     /// With -v, list the files of an output directory with their sizes.
     pub fn report_files(&self, dir: &std::path::Path) {
-        let mut files: Vec<String> = Vec::new();
-        for sub in ["", "plots"] {
-            if let Ok(rd) = std::fs::read_dir(dir.join(sub)) {
-                for e in rd.flatten() {
-                    if e.path().is_file() {
-                        let size = e.metadata().map(|m| m.len()).unwrap_or(0);
-                        files.push(format!(
-                            "  {:<40} {:>10} bytes",
-                            std::path::Path::new(sub).join(e.file_name()).display(),
-                            size
-                        ));
-                    }
-                }
-            }
-        }
-        files.sort();
-        self.detail(format!("files in {}:\n{}", dir.display(), files.join("\n")));
+        let list = marsnet_output::dir::listing(dir);
+        self.detail(format!("files in {}:\n{list}", dir.display()));
     }
 }

@@ -22,12 +22,21 @@ pub struct Computed<S: Study> {
     pub results: S::Results,
 }
 
-/// The trial count and seed of `scenario`, read at the keys [`StudyInfo::trials`] names.
+/// The trial count and seed of `scenario` ([`Study::plan`]).
 ///
 /// # Errors
 /// [`StudyError::Analysis`] when a key is missing or not a non-negative integer: the study's
 /// [`StudyInfo`] does not match its scenario type.
 pub fn plan<S: Study>(scenario: &S::Scenario) -> Result<Option<Plan>, StudyError> {
+    S::plan(scenario)
+}
+
+/// [`Study::plan`]'s default: the trial count and seed at the keys [`StudyInfo::trials`]
+/// names.
+///
+/// # Errors
+/// As [`plan`].
+pub fn plan_at_keys<S: Study>(scenario: &S::Scenario) -> Result<Option<Plan>, StudyError> {
     let info: StudyInfo = S::INFO;
     let Some(keys) = info.trials else {
         return Ok(None);

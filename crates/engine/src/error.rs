@@ -150,3 +150,15 @@ impl EngineError {
         )
     }
 }
+
+/// `e` and its causes, one readable message: the error, then a `  caused by: …` line per
+/// cause (what the binary prints after `error: `, and a Python exception's text).
+pub fn error_chain(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut s = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        s.push_str(&format!("\n  caused by: {c}"));
+        cause = c.source();
+    }
+    s
+}

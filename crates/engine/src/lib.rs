@@ -50,8 +50,8 @@ mod request;
 mod run;
 mod study;
 
-pub use compute::{Computed, compute, plan};
-pub use error::{EngineError, StudyError};
+pub use compute::{Computed, compute, plan, plan_at_keys};
+pub use error::{EngineError, StudyError, error_chain};
 pub use manifest::{MANIFEST_FILE, ShardManifest, read_manifest};
 pub use marsnet_output::dir::{MARKER_FILE, remove_staging_on_signals};
 pub use merge::merge;

@@ -17,6 +17,14 @@ pub enum ScenarioChoice {
     Embedded(String),
     /// A scenario file (`--config FILE`).
     File(PathBuf),
+    /// Scenario text composed by the caller (`name` for messages): a trade described on the
+    /// command line.
+    Text {
+        /// The name in messages and summary.json.
+        name: String,
+        /// The TOML text.
+        text: String,
+    },
 }
 
 impl ScenarioChoice {
@@ -30,6 +38,7 @@ impl ScenarioChoice {
         match self {
             Self::File(path) => Source::from_path(path),
             Self::Embedded(name) => Source::embedded(name, command),
+            Self::Text { name, text } => Ok(Source::from_text(name, text.clone())),
             Self::Default => {
                 let name = embedded_for(command).map_or(command, |e| e.name);
                 Source::embedded(name, command)

@@ -92,7 +92,7 @@ pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, E
     // replaced, as if --force were given; any other folder there is still refused.
     let force = req.force || req.out.is_none();
     let out_path = req.out.clone().unwrap_or_else(|| {
-        let base = format!("marsnet-out/{}-{}", info.command, info.subcommand);
+        let base = format!("marsnet-out/{}", info.folder());
         if shard == Shard::whole() {
             PathBuf::from(base)
         } else {

@@ -33,7 +33,7 @@ impl TrialKeys {
 pub struct StudyInfo {
     /// The command, e.g. `target`; also the kind of embedded scenario it takes.
     pub command: &'static str,
-    /// The subcommand, e.g. `mc`.
+    /// The subcommand, e.g. `mc` (empty for a command without subcommands).
     pub subcommand: &'static str,
     /// The Monte Carlo flags; `None` for a study without trials (a design run).
     pub trials: Option<TrialKeys>,
@@ -69,7 +69,17 @@ impl StudyInfo {
 
     /// `command subcommand`, e.g. `target mc`: what summary.json and the manifests call it.
     pub fn name(&self) -> String {
-        format!("{} {}", self.command, self.subcommand)
+        if self.subcommand.is_empty() {
+            self.command.to_string()
+        } else {
+            format!("{} {}", self.command, self.subcommand)
+        }
+    }
+
+    /// The default output folder's name, `<command>-<subcommand>` (`<command>` for a command
+    /// without subcommands, such as `trade`).
+    pub fn folder(&self) -> String {
+        self.name().replace(' ', "-")
     }
 
     /// The paper's word for a trial (`trials` for a study without any).
@@ -208,6 +218,19 @@ pub trait Study: Sync {
 
     /// Name and flags.
     const INFO: StudyInfo;
+
+    /// The trial count and seed of `scenario`. Default: read at the keys
+    /// [`StudyInfo::trials`] names ([`crate::plan`]); a study whose trials are derived (a
+    /// trade's grid points) computes them.
+    ///
+    /// # Errors
+    /// [`StudyError::Analysis`] when the plan cannot be read.
+    fn plan(scenario: &Self::Scenario) -> Result<Option<Plan>, StudyError>
+    where
+        Self: Sized,
+    {
+        crate::compute::plan_at_keys::<Self>(scenario)
+    }
 
     /// One line on stderr before the run starts (what is about to be computed).
     fn announce(&self, ctx: &Context<'_, Self::Scenario>) -> String;

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use marsnet::studies::{Visit, with_study};
+use marsnet_catalog::{Visit, with_study};
 use marsnet_dynamics::frames::{PlanetRelative, inertial_to_fixed};
 use marsnet_dynamics::loads::FlightLoads;
 use marsnet_dynamics::trajectory::fly_to_surface_with;
@@ -78,7 +78,7 @@ pub fn scenario_resolved(
     struct Resolve(Source, Vec<Override>);
     impl Visit for Resolve {
         type Output = PyResult<(String, String)>;
-        fn visit<S: Study>(self, _: &S) -> Self::Output {
+        fn visit<S: Study + Send + 'static>(self, _: S) -> Self::Output {
             let loaded = load::<S::Scenario>(&self.0, &self.1).map_err(|e| errors::scenario(&e))?;
             let json = serde_json::to_string(&loaded.scenario).map_err(|e| errors::analysis(&e))?;
             Ok((json, loaded.resolved_toml))

@@ -18,18 +18,18 @@ pyo3::create_exception!(
 
 /// A scenario error with `e`'s message and cause chain.
 pub fn scenario(e: &(dyn std::error::Error + 'static)) -> PyErr {
-    ScenarioError::new_err(marsnet::error_chain(e))
+    ScenarioError::new_err(marsnet_engine::error_chain(e))
 }
 
 /// An analysis error with `e`'s message and cause chain.
 pub fn analysis(e: &(dyn std::error::Error + 'static)) -> PyErr {
-    AnalysisError::new_err(marsnet::error_chain(e))
+    AnalysisError::new_err(marsnet_engine::error_chain(e))
 }
 
 /// An engine error as the CLI classifies it (an interrupted run is a `KeyboardInterrupt`).
 pub fn engine(e: &marsnet_engine::EngineError) -> PyErr {
     if e.is_interrupted() {
-        PyKeyboardInterrupt::new_err(marsnet::error_chain(e))
+        PyKeyboardInterrupt::new_err(marsnet_engine::error_chain(e))
     } else if e.is_input() {
         scenario(e)
     } else {
@@ -40,7 +40,7 @@ pub fn engine(e: &marsnet_engine::EngineError) -> PyErr {
 /// `what` failed because of `e` (a `ScenarioError` when `input`, else an `AnalysisError`),
 /// worded as the CLI words a study's error: `what`, then `e`'s chain as causes.
 pub fn while_doing(what: &str, e: &(dyn std::error::Error + 'static), input: bool) -> PyErr {
-    let text = format!("{what}\n  caused by: {}", marsnet::error_chain(e));
+    let text = format!("{what}\n  caused by: {}", marsnet_engine::error_chain(e));
     if input {
         ScenarioError::new_err(text)
     } else {

@@ -2,7 +2,7 @@
 //! `python/marsnet/`, turns its plain values into `Run` objects, dicts and NumPy arrays).
 //!
 //! Everything here is a thin layer over the crates the `marsnet` binary uses: a run goes
-//! through the same catalogue ([`marsnet::studies`]) and engine, so `marsnet.run("tcm mc")`
+//! through the same catalogue ([`marsnet_catalog`]) and engine, so `marsnet.run("tcm mc")`
 //! writes exactly the folder `marsnet tcm mc` writes; a building block calls the function the
 //! analysis calls. Errors become `marsnet.ScenarioError` (the CLI's exit 2) or
 //! `marsnet.AnalysisError` (exit 1) with the CLI's message and cause chain.

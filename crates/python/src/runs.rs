@@ -27,10 +27,10 @@ pub fn cli(py: Python<'_>, argv: Vec<String>) -> i32 {
 /// run).
 #[pyfunction]
 pub fn commands() -> Vec<(String, Option<String>)> {
-    marsnet::studies::COMMANDS
+    marsnet_catalog::COMMANDS
         .iter()
         .map(|c| {
-            let label = marsnet::studies::info(c)
+            let label = marsnet_catalog::info(c)
                 .ok()
                 .and_then(|i| i.trials.map(|_| i.label().to_string()));
             (c.to_string(), label)
@@ -116,7 +116,7 @@ pub fn run(
     let worker = std::thread::Builder::new()
         .name("marsnet-run".into())
         .spawn(move || {
-            let go = || marsnet::studies::run(&command, &req, &ui);
+            let go = || marsnet_catalog::run(&command, &req, &ui);
             let done = match &pool {
                 Some(p) => p.install(go),
                 None => go(),

@@ -20,6 +20,9 @@ pub enum Origin {
     File(PathBuf),
     /// An embedded scenario by name.
     Embedded(String),
+    /// Text composed by the caller (a trade described on the command line), with a name for
+    /// messages.
+    Text(String),
 }
 
 /// Scenario text and its origin.
@@ -60,11 +63,19 @@ impl Source {
         })
     }
 
+    /// Scenario text composed by the caller, named `name` in messages.
+    pub fn from_text(name: &str, text: String) -> Self {
+        Self {
+            origin: Origin::Text(name.to_string()),
+            text,
+        }
+    }
+
     /// The name used in messages and outputs: the path, or the embedded name.
     pub fn name(&self) -> String {
         match &self.origin {
             Origin::File(p) => p.display().to_string(),
-            Origin::Embedded(n) => n.clone(),
+            Origin::Embedded(n) | Origin::Text(n) => n.clone(),
         }
     }
 }
@@ -164,7 +175,7 @@ where
     // an embedded scenario; it is written absolute into the resolved config.toml.
     let base_dir = match &source.origin {
         Origin::File(p) => p.parent().map(Path::to_path_buf).unwrap_or_default(),
-        Origin::Embedded(_) => PathBuf::new(),
+        Origin::Embedded(_) | Origin::Text(_) => PathBuf::new(),
     };
     let base_dir = if base_dir.as_os_str().is_empty() {
         std::env::current_dir().unwrap_or(base_dir)

@@ -52,6 +52,64 @@ pub enum OverrideError {
         /// The dotted key up to that value.
         prefix: String,
     },
+    /// `array[selector]` names no element of the array (an index out of range, or no table
+    /// whose `name` is the selector), or the array is not there.
+    #[error("`{prefix}` names no element: {why}")]
+    NoElement {
+        /// The dotted key up to the selector.
+        prefix: String,
+        /// What is there instead.
+        why: String,
+    },
+}
+
+/// `name[selector]` as `(name, selector)`; `None` for a plain key part.
+fn element_part(part: &str) -> Option<(&str, &str)> {
+    let (name, rest) = part.split_once('[')?;
+    let sel = rest.strip_suffix(']')?;
+    (!name.is_empty() && !sel.is_empty()).then_some((name, sel))
+}
+
+/// The element of the array at `t[name]` that `sel` selects: an index (`tcm[0]`) or the table
+/// whose `name` key is `sel` (`tcm[TCM-1]`).
+fn element<'a>(
+    t: &'a mut Table,
+    name: &str,
+    sel: &str,
+    prefix: &str,
+) -> Result<&'a mut Value, OverrideError> {
+    let no = |why: String| OverrideError::NoElement {
+        prefix: prefix.to_string(),
+        why,
+    };
+    let Some(Value::Array(items)) = t.get_mut(name) else {
+        return Err(no(format!(
+            "`{name}` is not an array of tables in the scenario (an element can be set only where the file or embedded scenario lists the array)"
+        )));
+    };
+    if let Ok(i) = sel.parse::<usize>() {
+        let n = items.len();
+        return items
+            .get_mut(i)
+            .ok_or_else(|| no(format!("index {i}, but `{name}` has {n} elements (0..{n})")));
+    }
+    let names: Vec<String> = items
+        .iter()
+        .filter_map(|v| v.get("name").and_then(Value::as_str).map(str::to_string))
+        .collect();
+    items
+        .iter_mut()
+        .find(|v| v.get("name").and_then(Value::as_str) == Some(sel))
+        .ok_or_else(|| {
+            no(format!(
+                "no element of `{name}` is named `{sel}` (names: {})",
+                if names.is_empty() {
+                    "none".to_string()
+                } else {
+                    names.join(", ")
+                }
+            ))
+        })
 }
 
 impl Override {
@@ -102,20 +160,30 @@ impl Override {
     }
 
     /// Apply to a table, creating intermediate tables as needed.
+    ///
+    /// A key part `array[selector]` addresses one element of an array of tables: by index
+    /// (`tcm[0]`) or by its `name` key (`tcm[TCM-1].time`).
     pub fn apply(&self, root: &mut Table) -> Result<(), OverrideError> {
         let mut t = root;
         let (last, parents) = self.path.split_last().ok_or(OverrideError::EmptyKey)?;
         for (i, p) in parents.iter().enumerate() {
-            let entry = t
-                .entry(p.clone())
-                .or_insert_with(|| Value::Table(Table::new()));
+            let prefix = || self.path[..=i].join(".");
+            let entry = match element_part(p) {
+                Some((name, sel)) => element(t, name, sel, &prefix())?,
+                None => t
+                    .entry(p.clone())
+                    .or_insert_with(|| Value::Table(Table::new())),
+            };
             t = entry
                 .as_table_mut()
-                .ok_or_else(|| OverrideError::NotATable {
-                    prefix: self.path[..=i].join("."),
-                })?;
+                .ok_or_else(|| OverrideError::NotATable { prefix: prefix() })?;
         }
-        t.insert(last.clone(), self.value.clone());
+        match element_part(last) {
+            Some((name, sel)) => *element(t, name, sel, &self.key())? = self.value.clone(),
+            None => {
+                t.insert(last.clone(), self.value.clone());
+            }
+        }
         Ok(())
     }
 
@@ -148,6 +216,33 @@ impl FromStr for Override {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn array_elements_by_name_and_index() {
+        let mut t: Table = "[[tcm]]\nname = \"TCM-1\"\ntime = \"L+10d\"\n[[tcm]]\nname = \"TCM-2\"\ntime = \"L+60d\"\n"
+            .parse()
+            .expect("toml");
+        Override::new("tcm[TCM-2].time=\"L+70d\"")
+            .expect("o")
+            .apply(&mut t)
+            .expect("by name");
+        Override::new("tcm[0].time=L+5d")
+            .expect("o")
+            .apply(&mut t)
+            .expect("by index");
+        let tcm = t["tcm"].as_array().expect("array");
+        assert_eq!(tcm[0]["time"].as_str(), Some("L+5d"));
+        assert_eq!(tcm[1]["time"].as_str(), Some("L+70d"));
+        for (arg, needle) in [
+            ("tcm[TCM-9].time=1", "names: TCM-1, TCM-2"),
+            ("tcm[2].time=1", "has 2 elements"),
+            ("gates[0].x=1", "not an array of tables"),
+        ] {
+            let e = Override::new(arg).expect("o").apply(&mut t).expect_err(arg);
+            assert!(e.to_string().contains(needle), "{arg}: {e}");
+        }
+    }
+
     use super::*;
 
     #[test]

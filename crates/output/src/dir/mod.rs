@@ -27,6 +27,24 @@ use crate::csv::CsvTable;
 
 pub use staging::{MARKER_FILE, remove_staging_on_signals};
 
+/// The files of a run folder and of its `plots/`, one line each with its size, sorted (what
+/// `-v` prints after a run).
+pub fn listing(dir: &Path) -> String {
+    let mut files: Vec<String> = Vec::new();
+    for sub in ["", "plots"] {
+        let Ok(rd) = std::fs::read_dir(dir.join(sub)) else {
+            continue;
+        };
+        for e in rd.flatten().filter(|e| e.path().is_file()) {
+            let size = e.metadata().map(|m| m.len()).unwrap_or(0);
+            let name = Path::new(sub).join(e.file_name());
+            files.push(format!("  {:<40} {size:>10} bytes", name.display()));
+        }
+    }
+    files.sort();
+    files.join("\n")
+}
+
 /// Output-directory errors.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {

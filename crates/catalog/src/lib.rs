@@ -1,10 +1,12 @@
-//! The catalogue: every analysis marsnet runs, by its command name (`target mc`, ...). The
-//! command line and the Python module dispatch through it, so a command means the same study
-//! from both doors.
+//! marsnet's catalogue: every analysis it runs, by its command name (`target mc`, ...), and
+//! `trade` over them. The command line and the Python module dispatch through it, so a
+//! command means the same study from both doors.
 
 use std::path::{Path, PathBuf};
 
 use marsnet_engine::{EngineError, Finished, RunRequest, Study, StudyInfo, Ui};
+use marsnet_scenario::Source;
+use marsnet_trade::{PointRunner, Runner, Trade};
 use marsnet_link::study as link;
 use marsnet_probes::study as target;
 use marsnet_tcm::study as tcm;
@@ -25,23 +27,48 @@ pub trait Visit {
     /// The visit's answer.
     type Output;
     /// Called with the named study.
-    fn visit<S: Study>(self, study: &S) -> Self::Output;
+    fn visit<S: Study + Send + 'static>(self, study: S) -> Self::Output;
 }
 
-/// Call `v` with the study `command` names.
+/// `marsnet trade`, whose points run the analyses of this catalogue.
+pub const TRADE: Trade = Trade::new(point_runner);
+
+/// The runner of an analysis command's points on the base scenario `source` (a trade's).
+///
+/// # Errors
+/// An unknown command, or `trade` itself.
+pub fn point_runner(command: &str, source: Source) -> Result<Box<dyn PointRunner>, String> {
+    struct Make(Source);
+    impl Visit for Make {
+        type Output = Box<dyn PointRunner>;
+        fn visit<S: Study + Send + 'static>(self, study: S) -> Self::Output {
+            Box::new(Runner::new(study, self.0))
+        }
+    }
+    if !COMMANDS.contains(&command) {
+        return Err(format!(
+            "`{command}` is not an analysis command; a trade runs one of {}",
+            COMMANDS.join(", ")
+        ));
+    }
+    with_study(command, Make(source)).map_err(|e| e.to_string())
+}
+
+/// Call `v` with the study `command` names (an analysis of [`COMMANDS`], or `trade`).
 ///
 /// # Errors
 /// [`EngineError::Usage`] for a name that is not one of [`COMMANDS`], listing them.
 pub fn with_study<V: Visit>(command: &str, v: V) -> Result<V::Output, EngineError> {
     let words: Vec<&str> = command.split_whitespace().collect();
     Ok(match words.as_slice() {
-        ["target", "sweep"] => v.visit(&target::Sweep),
-        ["target", "design"] => v.visit(&target::Design),
-        ["target", "mc"] => v.visit(&target::Mc),
-        ["tcm", "design"] => v.visit(&tcm::Design),
-        ["tcm", "mc"] => v.visit(&tcm::Mc),
-        ["link", "design"] => v.visit(&link::Design),
-        ["link", "mc"] => v.visit(&link::Mc),
+        ["target", "sweep"] => v.visit(target::Sweep),
+        ["target", "design"] => v.visit(target::Design),
+        ["target", "mc"] => v.visit(target::Mc),
+        ["tcm", "design"] => v.visit(tcm::Design),
+        ["tcm", "mc"] => v.visit(tcm::Mc),
+        ["link", "design"] => v.visit(link::Design),
+        ["link", "mc"] => v.visit(link::Mc),
+        ["trade"] => v.visit(TRADE),
         _ => {
             return Err(EngineError::Usage(format!(
                 "unknown command `{command}`; the commands are {}",
@@ -59,7 +86,7 @@ pub fn info(command: &str) -> Result<StudyInfo, EngineError> {
     struct Info;
     impl Visit for Info {
         type Output = StudyInfo;
-        fn visit<S: Study>(self, _: &S) -> StudyInfo {
+        fn visit<S: Study + Send + 'static>(self, _: S) -> StudyInfo {
             S::INFO
         }
     }
@@ -74,8 +101,8 @@ pub fn run(command: &str, req: &RunRequest, ui: &Ui) -> Result<Finished, EngineE
     struct Go<'a>(&'a RunRequest, &'a Ui);
     impl Visit for Go<'_> {
         type Output = Result<Finished, EngineError>;
-        fn visit<S: Study>(self, study: &S) -> Self::Output {
-            marsnet_engine::run(study, self.0, self.1)
+        fn visit<S: Study + Send + 'static>(self, study: S) -> Self::Output {
+            marsnet_engine::run(&study, self.0, self.1)
         }
     }
     with_study(command, Go(req, ui))?
@@ -91,8 +118,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<Finis
     struct Merge<'a>(&'a [PathBuf], &'a Path, bool, &'a Ui);
     impl Visit for Merge<'_> {
         type Output = Result<Finished, EngineError>;
-        fn visit<S: Study>(self, study: &S) -> Self::Output {
-            marsnet_engine::merge(study, self.0, self.1, self.2, self.3)
+        fn visit<S: Study + Send + 'static>(self, study: S) -> Self::Output {
+            marsnet_engine::merge(&study, self.0, self.1, self.2, self.3)
         }
     }
     let Some(first) = dirs.first() else {
@@ -103,35 +130,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<Finis
         with_study(&m.command, Merge(dirs, out, force, ui))?
     } else {
         Err(EngineError::Usage(format!(
-            "`{}` is a shard of `{}`, which has no merge (only `target mc`, `tcm mc` and `link mc`)",
+            "`{}` is a shard of `{}`, which has no merge (only `target mc`, `tcm mc`, `link mc` and `trade`)",
             first.display(),
             m.command
         )))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_command_names_its_study() {
-        for c in COMMANDS {
-            assert_eq!(info(c).expect(c).name(), c);
-        }
-        let e = info("target flyby").expect_err("unknown");
-        assert!(e.to_string().contains("target mc"), "{e}");
-        assert!(e.is_input());
-    }
-
-    #[test]
-    fn only_monte_carlo_commands_have_trials() {
-        for c in COMMANDS {
-            assert_eq!(
-                info(c).expect(c).trials.is_some(),
-                c.ends_with(" mc"),
-                "{c}"
-            );
-        }
     }
 }

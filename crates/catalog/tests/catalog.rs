@@ -1,0 +1,31 @@
+//! The catalogue (`marsnet_catalog`): every command names its study, a trade runs analyses.
+
+use marsnet_catalog::{COMMANDS, info, point_runner};
+use marsnet_scenario::Source;
+
+#[test]
+fn every_command_names_its_study() {
+    for c in COMMANDS {
+        assert_eq!(info(c).expect(c).name(), c);
+    }
+    let e = info("target flyby").expect_err("unknown");
+    assert!(e.to_string().contains("target mc"), "{e}");
+    assert!(e.is_input());
+}
+
+#[test]
+fn only_monte_carlo_commands_and_trade_have_trials() {
+    for c in COMMANDS {
+        assert_eq!(info(c).expect(c).trials.is_some(), c.ends_with(" mc"), "{c}");
+    }
+    assert!(info("trade").expect("trade").trials.is_some());
+}
+
+#[test]
+fn a_trade_runs_analyses_only() {
+    assert_eq!(info("trade").expect("trade").name(), "trade");
+    let src = || Source::from_text("t", String::new());
+    assert!(point_runner("tcm mc", src()).is_ok());
+    let e = point_runner("trade", src()).err().expect("not a trade of trades");
+    assert!(e.contains("not an analysis command"), "{e}");
+}
