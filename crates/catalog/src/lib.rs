@@ -4,12 +4,12 @@
 
 use std::path::{Path, PathBuf};
 
-use marsnet_engine::{EngineError, Finished, RunRequest, Study, StudyInfo, Ui};
-use marsnet_scenario::Source;
-use marsnet_trade::{PointRunner, Runner, Trade};
+use marsnet_engine::{EngineError, Finished, RunRequest, ScenarioChoice, Study, StudyInfo, Ui};
 use marsnet_link::study as link;
 use marsnet_probes::study as target;
+use marsnet_scenario::Source;
 use marsnet_tcm::study as tcm;
+use marsnet_trade::{PointRunner, Runner, Trade};
 
 /// Every command name, in the order `--help` lists them.
 pub const COMMANDS: [&str; 7] = [
@@ -33,11 +33,15 @@ pub trait Visit {
 /// `marsnet trade`, whose points run the analyses of this catalogue.
 pub const TRADE: Trade = Trade::new(point_runner);
 
-/// The runner of an analysis command's points on the base scenario `source` (a trade's).
+/// The runner of an analysis command's points on the base scenario `choice` names (a
+/// trade's).
 ///
 /// # Errors
-/// An unknown command, or `trade` itself.
-pub fn point_runner(command: &str, source: Source) -> Result<Box<dyn PointRunner>, String> {
+/// An unknown command, `trade` itself, or a scenario that cannot be read.
+pub fn point_runner(
+    command: &str,
+    choice: &ScenarioChoice,
+) -> Result<Box<dyn PointRunner>, String> {
     struct Make(Source);
     impl Visit for Make {
         type Output = Box<dyn PointRunner>;
@@ -51,6 +55,10 @@ pub fn point_runner(command: &str, source: Source) -> Result<Box<dyn PointRunner
             COMMANDS.join(", ")
         ));
     }
+    let word = command.split(' ').next().unwrap_or_default();
+    let source = choice
+        .source(word)
+        .map_err(|e| marsnet_engine::error_chain(&e))?;
     with_study(command, Make(source)).map_err(|e| e.to_string())
 }
 

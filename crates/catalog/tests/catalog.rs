@@ -1,7 +1,7 @@
 //! The catalogue (`marsnet_catalog`): every command names its study, a trade runs analyses.
 
 use marsnet_catalog::{COMMANDS, info, point_runner};
-use marsnet_scenario::Source;
+use marsnet_engine::ScenarioChoice;
 
 #[test]
 fn every_command_names_its_study() {
@@ -16,7 +16,11 @@ fn every_command_names_its_study() {
 #[test]
 fn only_monte_carlo_commands_and_trade_have_trials() {
     for c in COMMANDS {
-        assert_eq!(info(c).expect(c).trials.is_some(), c.ends_with(" mc"), "{c}");
+        assert_eq!(
+            info(c).expect(c).trials.is_some(),
+            c.ends_with(" mc"),
+            "{c}"
+        );
     }
     assert!(info("trade").expect("trade").trials.is_some());
 }
@@ -26,6 +30,8 @@ fn a_trade_runs_analyses_only() {
     assert_eq!(info("trade").expect("trade").name(), "trade");
     let src = || Source::from_text("t", String::new());
     assert!(point_runner("tcm mc", src()).is_ok());
-    let e = point_runner("trade", src()).err().expect("not a trade of trades");
+    let e = point_runner("trade", src())
+        .err()
+        .expect("not a trade of trades");
     assert!(e.contains("not an analysis command"), "{e}");
 }

@@ -136,8 +136,14 @@ mod tests {
     #[test]
     fn ranges_include_both_ends_and_points_are_row_major() {
         let a = Param::of(&range("a", 0.0, 1.0, 5));
-        assert_eq!(a.numeric().expect("numbers"), vec![0.0, 0.25, 0.5, 0.75, 1.0]);
-        assert_eq!(Param::of(&range("a", 2.0, 9.0, 1)).numeric(), Some(vec![2.0]));
+        assert_eq!(
+            a.numeric().expect("numbers"),
+            vec![0.0, 0.25, 0.5, 0.75, 1.0]
+        );
+        assert_eq!(
+            Param::of(&range("a", 2.0, 9.0, 1)).numeric(),
+            Some(vec![2.0])
+        );
         let g = Grid {
             params: vec![
                 a,

@@ -27,7 +27,9 @@ pub struct MetricPath {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum MetricError {
     /// The path is malformed.
-    #[error("`{path}` is not a metric path ({why}); write keys.with.dots, [0] for an element, [NAME] for the element named NAME")]
+    #[error(
+        "`{path}` is not a metric path ({why}); write keys.with.dots, [0] for an element, [NAME] for the element named NAME"
+    )]
     Syntax {
         /// The path.
         path: String,
@@ -113,7 +115,11 @@ impl MetricPath {
             };
             v = match (step, v) {
                 (Step::Key(k), Value::Object(m)) => {
-                    walked = if walked.is_empty() { k.clone() } else { format!("{walked}.{k}") };
+                    walked = if walked.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{walked}.{k}")
+                    };
                     m.get(k).ok_or_else(|| {
                         missing(format!(
                             "`{here}` has no key `{k}` (its keys: {})",
@@ -123,9 +129,8 @@ impl MetricPath {
                 }
                 (Step::Index(i), Value::Array(a)) => {
                     walked.push_str(&format!("[{i}]"));
-                    a.get(*i).ok_or_else(|| {
-                        missing(format!("`{here}` has {} elements", a.len()))
-                    })?
+                    a.get(*i)
+                        .ok_or_else(|| missing(format!("`{here}` has {} elements", a.len())))?
                 }
                 (Step::Named(n), Value::Array(a)) => {
                     walked.push_str(&format!("[{n}]"));
@@ -138,7 +143,11 @@ impl MetricPath {
                         .ok_or_else(|| {
                             missing(format!(
                                 "no element of `{here}` is named `{n}` (names: {})",
-                                if names.is_empty() { "none".to_string() } else { names.join(", ") }
+                                if names.is_empty() {
+                                    "none".to_string()
+                                } else {
+                                    names.join(", ")
+                                }
                             ))
                         })?
                 }

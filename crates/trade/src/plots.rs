@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use marsnet_output::plot::{
-    Chart, ColorScale, GridCells, GridChart, Marker, PlotError, Rgb, Series, render, render_grid,
+    Chart, ColorScale, GridCells, GridChart, Marker, PlotError, Rgb, Series, render_grid,
 };
 use serde_json::Value;
 
@@ -16,7 +16,11 @@ const MAX_LINES: usize = 12;
 /// The x coordinate of each value of a key and the axis label: the numbers themselves; for
 /// text values with one number each (`"L+5d"`), those numbers; otherwise the value's index.
 fn axis(key: &str, values: &[Value]) -> (Vec<f64>, String) {
-    if let Some(x) = values.iter().map(Value::as_f64).collect::<Option<Vec<f64>>>() {
+    if let Some(x) = values
+        .iter()
+        .map(Value::as_f64)
+        .collect::<Option<Vec<f64>>>()
+    {
         return (x, key.to_string());
     }
     let one_number = |v: &Value| -> Option<f64> {
@@ -36,7 +40,10 @@ fn axis(key: &str, values: &[Value]) -> (Vec<f64>, String) {
         sorted.dedup();
         if sorted.len() == x.len() {
             let examples: Vec<String> = values.iter().take(2).map(|v| v.to_string()).collect();
-            return (x, format!("{key} (the number in {} …)", examples.join(", ")));
+            return (
+                x,
+                format!("{key} (the number in {} …)", examples.join(", ")),
+            );
         }
     }
     (
@@ -52,7 +59,13 @@ fn strictly_increasing(x: &[f64]) -> bool {
 fn slug(metric: &str) -> String {
     metric
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
         .collect::<String>()
         .trim_matches('_')
         .to_string()
@@ -69,21 +82,39 @@ pub fn write(dir: &Path, r: &TradeResults) -> Result<(), PlotError> {
     };
     let (x_last, x_label) = axis(&last.key, &last.values);
     let nl = last.values.len();
+    // The points by grid index (a shard holds only some of them: the others are not drawn).
+    let total: usize = r.parameters.iter().map(|p| p.values.len()).product();
+    let mut at: Vec<Option<&crate::study::PointOut>> = vec![None; total];
+    for p in &r.points {
+        if let Some(slot) = usize::try_from(p.index).ok().and_then(|i| at.get_mut(i)) {
+            *slot = Some(p);
+        }
+    }
     for m in &r.metrics {
-        let value = |p: usize| r.points[p].metrics[m].as_f64().unwrap_or(f64::NAN);
+        let value = |p: usize| {
+            at[p].and_then(|q| q.metrics[m].as_f64()).unwrap_or(f64::NAN)
+        };
         let stem = format!("trade_{}", slug(m));
         let title = format!("{}: {m}", r.command);
         if n == 2 {
             let first = &r.parameters[0];
             let (y, y_label) = axis(&first.key, &first.values);
-            if strictly_increasing(&x_last) && strictly_increasing(&y) && x_last.len() > 1 && y.len() > 1 {
-                let values: Vec<Option<f64>> = (0..r.points.len())
+            if strictly_increasing(&x_last)
+                && strictly_increasing(&y)
+                && x_last.len() > 1
+                && y.len() > 1
+            {
+                let values: Vec<Option<f64>> = (0..total)
                     .map(|p| Some(value(p)).filter(|v| v.is_finite()))
                     .collect();
                 let finite: Vec<f64> = values.iter().flatten().copied().collect();
                 let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
                 let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                let (lo, hi) = if lo < hi { (lo, hi) } else { (lo - 0.5, lo + 0.5) };
+                let (lo, hi) = if lo < hi {
+                    (lo, hi)
+                } else {
+                    (lo - 0.5, lo + 0.5)
+                };
                 let g = GridChart {
                     title,
                     x_label: x_label.clone(),
@@ -101,22 +132,20 @@ pub fn write(dir: &Path, r: &TradeResults) -> Result<(), PlotError> {
             }
         }
         // Lines against the last key, one per combination of the others.
-        let groups = r.points.len() / nl.max(1);
+        let groups = total / nl.max(1);
         let series = (0..groups.min(MAX_LINES))
             .map(|g| {
                 let pts: Vec<(f64, f64)> = (0..nl)
                     .map(|i| (x_last[i], value(g * nl + i)))
                     .filter(|(_, y)| y.is_finite())
                     .collect();
-                let name = if n == 1 {
-                    m.clone()
-                } else {
-                    let p0 = &r.points[g * nl];
-                    r.parameters[..n - 1]
+                let name = match at[g * nl] {
+                    Some(p0) if n > 1 => r.parameters[..n - 1]
                         .iter()
                         .map(|q| format!("{}={}", q.key, p0.values[&q.key]))
                         .collect::<Vec<_>>()
-                        .join(", ")
+                        .join(", "),
+                    _ => m.clone(),
                 };
                 let color = Rgb::palette(g);
                 [
@@ -133,7 +162,7 @@ pub fn write(dir: &Path, r: &TradeResults) -> Result<(), PlotError> {
             series,
             ..Chart::default()
         };
-        render(&chart, dir, &stem)?;
+        marsnet_output::plot::render_nonempty(&chart, dir, &stem)?;
     }
     Ok(())
 }

@@ -83,7 +83,8 @@ impl std::str::FromStr for Vary {
     /// `KEY=[v1, v2, …]` (a TOML array of values) or `KEY=FROM..TO:COUNT` (a range, ends
     /// included), as `--vary` takes it.
     fn from_str(s: &str) -> Result<Self, String> {
-        let usage = "write KEY=[v1, v2, ...] (values) or KEY=FROM..TO:COUNT (a range, ends included)";
+        let usage =
+            "write KEY=[v1, v2, ...] (values) or KEY=FROM..TO:COUNT (a range, ends included)";
         let o = marsnet_scenario::Override::new(s).map_err(|e| format!("{e}; {usage}"))?;
         let key = o.key();
         match o.value {
@@ -154,7 +155,10 @@ impl Validate for TradeFile {
                 );
             }
             if t.scenario.is_some() && t.config.is_some() {
-                c.push("config", "give scenario (an embedded name) or config (a file), not both");
+                c.push(
+                    "config",
+                    "give scenario (an embedded name) or config (a file), not both",
+                );
             }
             if t.set.len() > MAX_SETS {
                 c.push("set", format!("at most {MAX_SETS} overrides"));

@@ -6,7 +6,7 @@ use marsnet_engine::{
 };
 use marsnet_output::scene::log_message;
 use marsnet_output::{CsvTable, TextTable};
-use marsnet_scenario::{Override, Source};
+use marsnet_scenario::Override;
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
@@ -17,7 +17,7 @@ use crate::scenario::{MAX_METRICS, TradeFile};
 
 /// Builds the runner of an analysis command (`"tcm mc"`) on a base scenario: the catalogue of
 /// the binary, which knows every study.
-pub type MakeRunner = fn(&str, Source) -> Result<Box<dyn PointRunner>, String>;
+pub type MakeRunner = fn(&str, &ScenarioChoice) -> Result<Box<dyn PointRunner>, String>;
 
 /// `marsnet trade`.
 #[derive(Clone, Copy)]
@@ -143,17 +143,13 @@ impl Study for Trade {
     fn design(&self, ctx: &Context<'_, TradeFile>) -> Result<TradeDesign, StudyError> {
         let t = &ctx.scenario.trade;
         let command = t.command.split_whitespace().collect::<Vec<_>>().join(" ");
-        let word = command.split(' ').next().unwrap_or_default();
         let choice = match (&t.scenario, &t.config) {
             (_, Some(path)) => ScenarioChoice::File(path.into()),
             (Some(name), None) => ScenarioChoice::Embedded(name.clone()),
             (None, None) => ScenarioChoice::Default,
         };
-        let source = choice
-            .source(word)
-            .map_err(|e| StudyError::input("trade.scenario", e))?;
         let runner =
-            (self.make)(&command, source).map_err(|e| StudyError::input("trade.command", e))?;
+            (self.make)(&command, &choice).map_err(|e| StudyError::input("trade.command", e))?;
         let mut base: Vec<Override> = t
             .set
             .iter()
@@ -163,7 +159,11 @@ impl Study for Trade {
             let Some(v) = value else { continue };
             let Some(keys) = runner.trial_keys() else {
                 return Err(StudyError::input(
-                    if which == 0 { "trade.trials" } else { "trade.seed" },
+                    if which == 0 {
+                        "trade.trials"
+                    } else {
+                        "trade.seed"
+                    },
                     format!("`{command}` has no trials"),
                 ));
             };
@@ -176,7 +176,10 @@ impl Study for Trade {
         let metrics = t
             .metrics
             .iter()
-            .map(|m| m.parse::<MetricPath>().map_err(|e| StudyError::input("trade.metrics", e)))
+            .map(|m| {
+                m.parse::<MetricPath>()
+                    .map_err(|e| StudyError::input("trade.metrics", e))
+            })
             .collect::<Result<_, _>>()?;
         Ok(TradeDesign {
             runner,
@@ -191,7 +194,11 @@ impl Study for Trade {
         let p = usize::try_from(index).map_err(|e| StudyError::analysis("point index", e))?;
         let what = || format!("point {index} ({})", d.describe(p));
         let mut overrides = d.base.clone();
-        overrides.extend(d.grid.overrides(p).map_err(|e| StudyError::input(what(), e))?);
+        overrides.extend(
+            d.grid
+                .overrides(p)
+                .map_err(|e| StudyError::input(what(), e))?,
+        );
         let (results, _) = d.runner.run(&overrides).map_err(|e| match e {
             StudyError::Input { .. } => StudyError::input(what(), e),
             e => StudyError::analysis(what(), e),
@@ -218,7 +225,11 @@ impl Study for Trade {
         Ok(())
     }
 
-    fn results(&self, run: Run<'_, Self>, records: &[PointRecord]) -> Result<TradeResults, StudyError> {
+    fn results(
+        &self,
+        run: Run<'_, Self>,
+        records: &[PointRecord],
+    ) -> Result<TradeResults, StudyError> {
         let d = run.design;
         let names: Vec<String> = d.metrics.iter().map(|m| m.as_str().to_string()).collect();
         let points = records
