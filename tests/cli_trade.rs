@@ -314,3 +314,29 @@ fn trade_study_file_and_its_errors() {
         &["not an analysis command", "tcm mc"],
     );
 }
+
+#[test]
+fn trade_study_phoenix_open_tcm1_delay_reproduces_the_fig8_trend() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let study = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/studies/phoenix-open-tcm1-delay.toml"
+    );
+    let t = std::time::Instant::now();
+    marsnet_ok(
+        &["-q", "trade", "--config", study, "--out", "d"],
+        tmp.path(),
+    );
+    let s = t.elapsed().as_secs_f64();
+    let points = summary(&tmp.path().join("d"))["results"]["points"].clone();
+    let get = |i: usize, m: &str| points[i]["metrics"][m].as_f64().expect(m);
+    let p99: Vec<f64> = (0..6).map(|i| get(i, "total_dv_m_s.p99")).collect();
+    let within: Vec<f64> = (0..6)
+        .map(|i| get(i, "total_dv_m_s.within_allocation"))
+        .collect();
+    println!("TCM-1 at L+5..30 d in {s:.1} s: dV99 {p99:?} m/s, P(total <= 56 m/s) {within:?}");
+    // Raofi Fig. 8 / Table 8: a later TCM-1 costs more, and 56 m/s suffices less often.
+    assert!(p99.windows(2).all(|w| w[0] < w[1]), "{p99:?}");
+    assert!(within[0] > within[5], "{within:?}");
+    assert!(s < 60.0, "{s} s");
+}

@@ -457,6 +457,9 @@ pub struct McConfig {
     pub q_launch: f64,
     /// Table 11: Q after injection (probability that TCM-1 is not executed).
     pub q_injection: f64,
+    /// The mission's ΔV allocation for the TCMs, m/s (Raofi Tables 7–8: 56 m/s for PHX):
+    /// results give the probability that the total ΔV stays within it.
+    pub dv_allocation_m_s: f64,
 }
 
 impl Default for McConfig {
@@ -469,6 +472,7 @@ impl Default for McConfig {
             min_burn_m_s: 0.04,
             q_launch: 1.34e-6,
             q_injection: 7.03e-4,
+            dv_allocation_m_s: 56.0,
         }
     }
 }
@@ -949,7 +953,7 @@ impl TcmConfig {
 
 impl McConfig {
     /// 2 to 10000000 samples, a TCM-2 bias within 20000 km, a minimum burn from 0 to 1 m/s,
-    /// probabilities.
+    /// probabilities, an allocation from 0 to 10000 m/s.
     fn validate_into(&self, mut c: Checks) {
         let samples = (2..=10_000_000).contains(&self.samples);
         c.require("samples", self.samples, samples, "from 2 to 10000000");
@@ -959,6 +963,8 @@ impl McConfig {
         check_field!(c, self.min_burn_m_s, burn);
         check_field!(c, self.q_launch, PROBABILITY);
         check_field!(c, self.q_injection, PROBABILITY);
+        let allocation = Rule::closed(0.0, 10_000.0, "between 0 and 10000 m/s");
+        check_field!(c, self.dv_allocation_m_s, allocation);
     }
 }
 

@@ -91,6 +91,7 @@ pub fn context(sc: &TcmScenario, d: &TcmDesign, chain: &Chain) -> Result<McConte
         lincov,
         joint_tcm12: chain.joint.is_some(),
         samples_total: sc.mc.samples,
+        dv_allocation_m_s: sc.mc.dv_allocation_m_s,
     })
 }
 

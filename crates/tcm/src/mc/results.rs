@@ -122,6 +122,8 @@ pub struct McContext {
     pub joint_tcm12: bool,
     /// Samples of the whole run (all shards).
     pub samples_total: usize,
+    /// The ΔV allocation, m/s (`mc.dv_allocation_m_s`).
+    pub dv_allocation_m_s: f64,
 }
 
 /// ΔV statistics of one TCM, m/s.
@@ -196,6 +198,11 @@ pub struct TotalStats {
     pub p99: f64,
     /// [p, value] for p = 90…99.
     pub percentiles: Vec<[f64; 2]>,
+    /// The allocation, m/s (`mc.dv_allocation_m_s`, 56 m/s for PHX).
+    pub allocation_m_s: f64,
+    /// The fraction of samples whose total ΔV is within the allocation (Raofi Table 8's
+    /// "probability that 56 m/s is sufficient").
+    pub within_allocation: f64,
 }
 
 /// `results` of `tcm mc`.
@@ -362,6 +369,12 @@ pub fn results(ctx: &McContext, records: &[SampleRecord]) -> Result<McResults, S
             p95: pv[5],
             p99: pv[9],
             percentiles: ps.iter().zip(&pv).map(|(p, v)| [*p, *v]).collect(),
+            allocation_m_s: ctx.dv_allocation_m_s,
+            within_allocation: totals
+                .iter()
+                .filter(|&&t| t <= ctx.dv_allocation_m_s)
+                .count() as f64
+                / totals.len().max(1) as f64,
         },
         tcms,
         nnip_total,
