@@ -88,13 +88,13 @@ fn trade_link_design_varies_an_mro_element() {
             "link",
             "design",
             "--vary",
-            "orbiter[MRO].mean_anomaly_at_entry_deg=65..75:3",
+            "orbiter[MRO].mean_anomaly_at_entry_deg=60..80:3",
             "--metric",
             "mro_window.margin_deg",
         ],
         &["-q", "link", "design"],
         "orbiter[MRO].mean_anomaly_at_entry_deg",
-        &["65.0", "70.0", "75.0"],
+        &["60.0", "70.0", "80.0"],
         &["mro_window.margin_deg"],
     );
     // The metric by name inside an array, against each single run's `assets` entry.

@@ -83,6 +83,12 @@ const LIGHT_TIME_TOL_S: f64 = 1e-11;
 /// Most light-time iterations.
 const LIGHT_TIME_MAX_ITER: usize = 30;
 
+/// The rounding floor of the light-time iteration, s (0.3 m of range): an iteration whose
+/// change stops shrinking while below it has converged as far as the epochs allow. TDB seconds
+/// of 2018 (~6e8 s) carry steps of 1.2e-7 s, and the receiver's state at `t + τ` then settles
+/// into a cycle of ±1e-11 s (seen for MRO at a mean anomaly at entry of 60°, E+608 s).
+const LIGHT_TIME_FLOOR_S: f64 = 1e-9;
+
 /// Failure of a Doppler computation.
 #[derive(Debug, thiserror::Error)]
 pub enum DopplerError {
@@ -299,13 +305,18 @@ fn forward_light_time(
     mut tau_s: f64,
     rx_at: impl Fn(f64) -> Result<HelioState, DopplerError>,
 ) -> Result<OneWay, DopplerError> {
+    let mut last_change = f64::INFINITY;
     for _ in 0..LIGHT_TIME_MAX_ITER {
         let rx = rx_at(t_emit_tdb_s + tau_s)?;
         let los = rx.r_m - tx.r_m;
         let next = los.norm() / SPEED_OF_LIGHT_M_S;
         let change = next - tau_s;
         tau_s = next;
-        if change.abs() < LIGHT_TIME_TOL_S {
+        // Converged, or stopped shrinking at the rounding floor (a contraction's changes fall
+        // by ~v/c each step, so this never ends an iteration that is still converging).
+        let at_floor = change.abs() < LIGHT_TIME_FLOOR_S && change.abs() >= last_change.abs();
+        last_change = change;
+        if change.abs() < LIGHT_TIME_TOL_S || at_floor {
             return Ok(OneWay {
                 t_s,
                 light_time_s: tau_s,
