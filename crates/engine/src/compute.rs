@@ -2,11 +2,10 @@
 //! file. The driver ([`crate::run`], [`crate::merge`]) writes what this computes; benchmarks,
 //! tests and trade studies call it directly.
 
-use marsnet_scenario::unsigned_at;
 use marsnet_stats::run_trials;
 
 use crate::error::StudyError;
-use crate::study::{Context, Plan, Run, Study, StudyInfo};
+use crate::study::{Context, Plan, Run, Study};
 
 /// What [`compute`] returns.
 pub struct Computed<S: Study> {
@@ -29,30 +28,6 @@ pub struct Computed<S: Study> {
 /// [`StudyInfo`] does not match its scenario type.
 pub fn plan<S: Study>(scenario: &S::Scenario) -> Result<Option<Plan>, StudyError> {
     S::plan(scenario)
-}
-
-/// [`Study::plan`]'s default: the trial count and seed at the keys [`StudyInfo::trials`]
-/// names.
-///
-/// # Errors
-/// As [`plan`].
-pub fn plan_at_keys<S: Study>(scenario: &S::Scenario) -> Result<Option<Plan>, StudyError> {
-    let info: StudyInfo = S::INFO;
-    let Some(keys) = info.trials else {
-        return Ok(None);
-    };
-    let read = |key: &str| {
-        unsigned_at(scenario, key).ok_or_else(|| {
-            StudyError::analysis(
-                "reading the trial plan",
-                format!("scenario key `{key}` is not a non-negative integer"),
-            )
-        })
-    };
-    Ok(Some(Plan {
-        trials: read(keys.count_key)?,
-        seed: read(keys.seed_key)?,
-    }))
 }
 
 /// Design, run the trials of `ctx.shard` on the current rayon pool (each from its own stream

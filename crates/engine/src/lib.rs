@@ -50,7 +50,7 @@ mod request;
 mod run;
 mod study;
 
-pub use compute::{Computed, compute, plan, plan_at_keys};
+pub use compute::{Computed, compute, plan};
 pub use error::{EngineError, StudyError, error_chain};
 pub use manifest::{MANIFEST_FILE, ShardManifest, read_manifest};
 pub use marsnet_output::dir::{MARKER_FILE, remove_staging_on_signals};
@@ -60,7 +60,7 @@ pub use record_check::{all_within, finite, within};
 pub use records::RECORDS_FILE;
 pub use request::{RunRequest, ScenarioChoice, Ui};
 pub use run::{Finished, run};
-pub use study::{Context, Done, Plan, Run, Study, StudyInfo, TrialKeys};
+pub use study::{Context, Done, Plan, Run, Study, StudyInfo, TrialKeys, plan_at_keys};
 
 /// The marsnet version written into every output (the workspace version).
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

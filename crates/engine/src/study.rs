@@ -2,7 +2,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use marsnet_scenario::Validate;
+use marsnet_scenario::{Validate, unsigned_at};
 use marsnet_stats::{ProgressOptions, Shard};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
@@ -229,7 +229,7 @@ pub trait Study: Sync {
     where
         Self: Sized,
     {
-        crate::compute::plan_at_keys::<Self>(scenario)
+        plan_at_keys::<Self>(scenario)
     }
 
     /// One line on stderr before the run starts (what is about to be computed).
@@ -284,6 +284,31 @@ pub trait Study: Sync {
     /// # Errors
     /// A file that cannot be written.
     fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError>;
+}
+
+/// [`Study::plan`]'s default: the trial count and seed at the keys [`StudyInfo::trials`]
+/// names.
+///
+/// # Errors
+/// [`StudyError::Analysis`] when a key is missing or not a non-negative integer: the
+/// study's [`StudyInfo`] does not match its scenario type.
+pub fn plan_at_keys<S: Study>(scenario: &S::Scenario) -> Result<Option<Plan>, StudyError> {
+    let info: StudyInfo = S::INFO;
+    let Some(keys) = info.trials else {
+        return Ok(None);
+    };
+    let read = |key: &str| {
+        unsigned_at(scenario, key).ok_or_else(|| {
+            StudyError::analysis(
+                "reading the trial plan",
+                format!("scenario key `{key}` is not a non-negative integer"),
+            )
+        })
+    };
+    Ok(Some(Plan {
+        trials: read(keys.count_key)?,
+        seed: read(keys.seed_key)?,
+    }))
 }
 
 #[cfg(test)]

@@ -31,14 +31,16 @@
 mod grid;
 mod metric;
 mod plots;
+mod results;
 mod runner;
 mod scenario;
 mod study;
 
 pub use grid::{Grid, Param};
 pub use metric::{MetricError, MetricPath};
+pub use results::{ParameterOut, PointOut, TradeResults};
 pub use runner::{PointRunner, Runner};
 pub use scenario::{
     MAX_METRICS, MAX_POINTS, MAX_VARIED, TradeFile, TradeScenario, Vary, study_file_overrides,
 };
-pub use study::{MakeRunner, PointRecord, Trade, TradeDesign, TradeResults};
+pub use study::{MakeRunner, PointRecord, Trade, TradeDesign};

@@ -8,7 +8,7 @@ use marsnet_output::plot::{
 };
 use serde_json::Value;
 
-use crate::study::TradeResults;
+use crate::results::{PointOut, TradeResults};
 
 /// At most this many lines in one figure (the others are left to trade.csv).
 const MAX_LINES: usize = 12;
@@ -84,7 +84,7 @@ pub fn write(dir: &Path, r: &TradeResults) -> Result<(), PlotError> {
     let nl = last.values.len();
     // The points by grid index (a shard holds only some of them: the others are not drawn).
     let total: usize = r.parameters.iter().map(|p| p.values.len()).product();
-    let mut at: Vec<Option<&crate::study::PointOut>> = vec![None; total];
+    let mut at: Vec<Option<&PointOut>> = vec![None; total];
     for p in &r.points {
         if let Some(slot) = usize::try_from(p.index).ok().and_then(|i| at.get_mut(i)) {
             *slot = Some(p);
@@ -92,7 +92,9 @@ pub fn write(dir: &Path, r: &TradeResults) -> Result<(), PlotError> {
     }
     for m in &r.metrics {
         let value = |p: usize| {
-            at[p].and_then(|q| q.metrics[m].as_f64()).unwrap_or(f64::NAN)
+            at[p]
+                .and_then(|q| q.metrics[m].as_f64())
+                .unwrap_or(f64::NAN)
         };
         let stem = format!("trade_{}", slug(m));
         let title = format!("{}: {m}", r.command);

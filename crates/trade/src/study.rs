@@ -8,10 +8,11 @@ use marsnet_output::scene::log_message;
 use marsnet_output::{CsvTable, TextTable};
 use marsnet_scenario::Override;
 use serde::{Deserialize, Serialize};
-use serde_json::{Map, Value};
+use serde_json::Value;
 
 use crate::grid::{Grid, inline};
 use crate::metric::MetricPath;
+use crate::results::{ParameterOut, PointOut, TradeResults};
 use crate::runner::PointRunner;
 use crate::scenario::{MAX_METRICS, TradeFile};
 
@@ -51,39 +52,6 @@ pub struct PointRecord {
     pub point: u64,
     /// The metric values (NaN where the results hold `null`).
     pub metrics: Vec<f64>,
-}
-
-/// One varied key and its values, in summary.json.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ParameterOut {
-    /// The key.
-    pub key: String,
-    /// Its values.
-    pub values: Vec<Value>,
-}
-
-/// One point in summary.json.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PointOut {
-    /// Its index (row-major over the keys, the first varying slowest).
-    pub index: u64,
-    /// Its value of each varied key.
-    pub values: Map<String, Value>,
-    /// Its value of each metric.
-    pub metrics: Map<String, Value>,
-}
-
-/// The results of a trade (summary.json `results`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TradeResults {
-    /// The analysis command of every point.
-    pub command: String,
-    /// The varied keys and their values.
-    pub parameters: Vec<ParameterOut>,
-    /// The metric paths.
-    pub metrics: Vec<String>,
-    /// Every point, in index order.
-    pub points: Vec<PointOut>,
 }
 
 fn json(v: &toml::Value) -> Value {
