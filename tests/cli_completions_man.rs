@@ -6,7 +6,8 @@ mod common;
 use common::{marsnet_fails, marsnet_ok, text};
 
 /// Every command word, top level and nested.
-const WORDS: [&str; 10] = [
+const WORDS: [&str; 11] = [
+    "trade",
     "target",
     "tcm",
     "link",

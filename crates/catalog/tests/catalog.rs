@@ -28,10 +28,14 @@ fn only_monte_carlo_commands_and_trade_have_trials() {
 #[test]
 fn a_trade_runs_analyses_only() {
     assert_eq!(info("trade").expect("trade").name(), "trade");
-    let src = || Source::from_text("t", String::new());
-    assert!(point_runner("tcm mc", src()).is_ok());
-    let e = point_runner("trade", src())
+    let choice = ScenarioChoice::Default;
+    assert!(point_runner("tcm mc", &choice).is_ok());
+    let e = point_runner("trade", &choice)
         .err()
         .expect("not a trade of trades");
     assert!(e.contains("not an analysis command"), "{e}");
+    let e = point_runner("tcm mc", &ScenarioChoice::Embedded("insight-2018".into()))
+        .err()
+        .expect("a link scenario for tcm");
+    assert!(e.contains("insight-2018"), "{e}");
 }

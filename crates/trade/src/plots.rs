@@ -136,7 +136,7 @@ pub fn write(dir: &Path, r: &TradeResults) -> Result<(), PlotError> {
         // Lines against the last key, one per combination of the others.
         let groups = total / nl.max(1);
         let series = (0..groups.min(MAX_LINES))
-            .map(|g| {
+            .flat_map(|g| {
                 let pts: Vec<(f64, f64)> = (0..nl)
                     .map(|i| (x_last[i], value(g * nl + i)))
                     .filter(|(_, y)| y.is_finite())
@@ -155,7 +155,6 @@ pub fn write(dir: &Path, r: &TradeResults) -> Result<(), PlotError> {
                     Series::markers("", pts, color, Marker::Circle),
                 ]
             })
-            .flatten()
             .collect();
         let chart = Chart {
             title,
