@@ -365,3 +365,23 @@ def test_readme_python_example_runs(tmp_path, monkeypatch):
     exec(compile(block, "README.md", "exec"), {})
     png = tmp_path / "phoenix_open_total_dv.png"
     assert png.exists() and png.stat().st_size > 10_000
+
+
+def test_run_trade_from_a_study_file_as_the_cli(tmp_path):
+    """A trade study file through `marsnet.run("trade", config=...)`, against the CLI's."""
+    study = REPO / "configs/studies/phoenix-open-tcm1-delay.toml"
+    run = marsnet.run("trade", config=study, set={"trade.trials": 100}, quiet=True)
+    points = run.results["points"]
+    assert [p["values"]["tcm[TCM-1].time"] for p in points] == [
+        "L+5d", "L+10d", "L+15d", "L+20d", "L+25d", "L+30d"
+    ]
+    table = run.table("trade")
+    assert len(table) == 6
+    out = tmp_path / "cli"
+    p = subprocess.run(
+        [WHEEL_CLI, "-q", "trade", "--config", str(study), "--set", "trade.trials=100",
+         "--out", str(out)],
+        capture_output=True, text=True,
+    )
+    assert p.returncode == 0, p.stderr
+    same_numbers(run.results, read_json(out / "summary.json")["results"])
