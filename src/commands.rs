@@ -61,10 +61,7 @@ pub fn trade(a: &TradeArgs, ui: &Ui) -> Result<(), Failure> {
                 "marsnet trade: describe the trade in the study file or with COMMAND --vary --metric, not both"
             )));
         }
-        Some(file) => (
-            ScenarioChoice::File(file.clone()),
-            marsnet_trade::study_file_overrides(&a.overrides, a.trials, a.seed),
-        ),
+        Some(file) => (ScenarioChoice::File(file.clone()), a.overrides.clone()),
         None => {
             let trade = marsnet_trade::TradeScenario {
                 command: a.command.join(" "),
@@ -80,9 +77,13 @@ pub fn trade(a: &TradeArgs, ui: &Ui) -> Result<(), Failure> {
             (choice, Vec::new())
         }
     };
+    let study_file = a.config.is_some();
     let req = RunRequest {
         scenario,
         overrides,
+        // A study file's trial count and seed: the engine sets `trade.trials`, `trade.seed`.
+        trials: a.trials.filter(|_| study_file),
+        seed: a.seed.filter(|_| study_file),
         out: a.out.clone(),
         force: a.force,
         shard: a.shard,

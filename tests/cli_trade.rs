@@ -220,6 +220,28 @@ fn trade_study_file_and_its_errors() {
         common::text(&std::fs::read(tmp.path().join("f/config.toml")).expect("config"))
             .contains("trials = 60")
     );
+    // --trials and --seed set the points' trial count and seed in the study file.
+    marsnet_ok(
+        &[
+            "-q",
+            "trade",
+            "--config",
+            "study.toml",
+            "--trials",
+            "40",
+            "--seed",
+            "3",
+            "--out",
+            "g",
+        ],
+        tmp.path(),
+    );
+    let config = common::text(&std::fs::read(tmp.path().join("g/config.toml")).expect("config"));
+    assert!(
+        config.contains("trials = 40") && config.contains("seed = 3"),
+        "{config}"
+    );
+    assert_eq!(summary(&tmp.path().join("g"))["seed"], 3);
     // A metric that is not in the results: exit 2, naming the path and the keys there.
     marsnet_fails(
         &[

@@ -370,7 +370,7 @@ def test_readme_python_example_runs(tmp_path, monkeypatch):
 def test_run_trade_from_a_study_file_as_the_cli(tmp_path):
     """A trade study file through `marsnet.run("trade", config=...)`, against the CLI's."""
     study = REPO / "configs/studies/phoenix-open-tcm1-delay.toml"
-    run = marsnet.run("trade", config=study, set={"trade.trials": 100}, quiet=True)
+    run = marsnet.run("trade", config=study, trials=100, quiet=True)
     points = run.results["points"]
     assert [p["values"]["tcm[TCM-1].time"] for p in points] == [
         "L+5d", "L+10d", "L+15d", "L+20d", "L+25d", "L+30d"
@@ -379,7 +379,7 @@ def test_run_trade_from_a_study_file_as_the_cli(tmp_path):
     assert len(table) == 6
     out = tmp_path / "cli"
     p = subprocess.run(
-        [WHEEL_CLI, "-q", "trade", "--config", str(study), "--set", "trade.trials=100",
+        [WHEEL_CLI, "-q", "trade", "--config", str(study), "--trials", "100",
          "--out", str(out)],
         capture_output=True, text=True,
     )

@@ -40,7 +40,5 @@ pub use grid::{Grid, Param};
 pub use metric::{MetricError, MetricPath};
 pub use results::{ParameterOut, PointOut, TradeResults};
 pub use runner::{PointRunner, Runner};
-pub use scenario::{
-    MAX_METRICS, MAX_POINTS, MAX_VARIED, TradeFile, TradeScenario, Vary, study_file_overrides,
-};
+pub use scenario::{MAX_METRICS, MAX_POINTS, MAX_VARIED, TradeFile, TradeScenario, Vary};
 pub use study::{MakeRunner, PointRecord, Trade, TradeDesign};

@@ -228,23 +228,3 @@ impl Validate for TradeFile {
         resolve_path(&mut self.trade.config, base);
     }
 }
-
-/// The overrides of a study file run with `marsnet trade --config FILE`: the `--set`s, then
-/// `--trials N` and `--seed S` as `trade.trials` and `trade.seed`.
-pub fn study_file_overrides(
-    sets: &[marsnet_scenario::Override],
-    trials: Option<u64>,
-    seed: Option<u64>,
-) -> Vec<marsnet_scenario::Override> {
-    let mut all = sets.to_vec();
-    for (key, v) in [("trials", trials), ("seed", seed)] {
-        if let Some(v) = v {
-            all.push(marsnet_scenario::Override {
-                arg: format!("--{key} {v}"),
-                path: vec!["trade".into(), key.into()],
-                value: toml::Value::Integer(i64::try_from(v).unwrap_or(i64::MAX)),
-            });
-        }
-    }
-    all
-}

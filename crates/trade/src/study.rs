@@ -81,7 +81,9 @@ impl Study for Trade {
     type Record = PointRecord;
     type Results = TradeResults;
 
-    const INFO: StudyInfo = StudyInfo::monte_carlo("trade", "", "trade.points", "trade.seed");
+    /// `--trials`/`--seed` (and Python's `trials=`/`seed=`) set the points' trial count and
+    /// seed (`trade.trials`, `trade.seed`); the trade's own plan is its grid ([`Study::plan`]).
+    const INFO: StudyInfo = StudyInfo::monte_carlo("trade", "", "trade.trials", "trade.seed");
 
     fn plan(sc: &TradeFile) -> Result<Option<Plan>, StudyError> {
         Ok(Some(Plan {
