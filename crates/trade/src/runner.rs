@@ -14,11 +14,11 @@ pub trait PointRunner: Send + Sync {
     fn trial_keys(&self) -> Option<(&'static str, &'static str)>;
 
     /// The run at `overrides` (applied after the base scenario's text), in memory: its
-    /// summary.json `results` as JSON, and its resolved config.toml.
+    /// summary.json `results` as JSON.
     ///
     /// # Errors
     /// The scenario the overrides make ([`StudyError::Input`]) or the analysis.
-    fn run(&self, overrides: &[Override]) -> Result<(serde_json::Value, String), StudyError>;
+    fn run(&self, overrides: &[Override]) -> Result<serde_json::Value, StudyError>;
 }
 
 /// The [`PointRunner`] of study `S` on the base scenario `source`.
@@ -43,12 +43,11 @@ impl<S: Study + Send> PointRunner for Runner<S> {
         S::INFO.trials.map(|k| (k.count_key, k.seed_key))
     }
 
-    fn run(&self, overrides: &[Override]) -> Result<(serde_json::Value, String), StudyError> {
+    fn run(&self, overrides: &[Override]) -> Result<serde_json::Value, StudyError> {
         let loaded = load::<S::Scenario>(&self.source, overrides)
             .map_err(|e| StudyError::input("the point's scenario", e))?;
         let c = compute(&self.study, &Context::quiet(&loaded.scenario))?;
-        let json = serde_json::to_value(&c.results)
-            .map_err(|e| StudyError::analysis("the point's results as JSON", e))?;
-        Ok((json, loaded.resolved_toml))
+        serde_json::to_value(&c.results)
+            .map_err(|e| StudyError::analysis("the point's results as JSON", e))
     }
 }

@@ -169,7 +169,7 @@ impl Study for Trade {
                 .overrides(p)
                 .map_err(|e| StudyError::input(what(), e))?,
         );
-        let (results, _) = d.runner.run(&overrides).map_err(|e| match e {
+        let results = d.runner.run(&overrides).map_err(|e| match e {
             StudyError::Input { .. } => StudyError::input(what(), e),
             e => StudyError::analysis(what(), e),
         })?;
