@@ -407,11 +407,11 @@ pub struct TcmConfig {
     pub q_next: f64,
 }
 
-fn tcm(name: &str, time: &str, od: [f64; 4], q_next: f64) -> TcmConfig {
+fn tcm(name: &str, time: &str, targets: Targets, od: [f64; 4], q_next: f64) -> TcmConfig {
     TcmConfig {
         name: name.into(),
         time: time.into(),
-        targets: Targets::Three,
+        targets,
         od: OdConfig {
             sigma_b_r_km: od[0],
             sigma_b_t_km: od[1],
@@ -423,15 +423,53 @@ fn tcm(name: &str, time: &str, od: [f64; 4], q_next: f64) -> TcmConfig {
     }
 }
 
-/// The Open schedule of Tables 6/10 with Table 10's σ's and Table 11's Q(i+1).
+/// The Open schedule of Tables 6/10 with Table 10's σ's and Table 11's Q(i+1): B-plane/time
+/// targets for TCM-1 and TCM-2, the entry conditions for the approach TCMs (20-tcm.md,
+/// "Guidance at TCM-k").
 pub fn default_schedule() -> Vec<TcmConfig> {
     vec![
-        tcm("TCM-1", "L+10d", [6841.0, 3888.0, 0.887, 1965.0], 3.51e-3),
-        tcm("TCM-2", "L+60d", [4329.0, 1898.0, 0.765, 1177.0], 1.34e-2),
-        tcm("TCM-3", "E-45d", [159.4, 171.0, -0.241, 45.70], 2.08e-3),
-        tcm("TCM-4", "E-15d", [36.49, 36.71, -0.029, 10.74], 6.94e-4),
-        tcm("TCM-5", "E-5d", [12.50, 12.66, 0.004, 3.676], 3.06e-4),
-        tcm("TCM-6", "E-14h", [1.91, 2.00, -0.164, 0.606], 1.0),
+        tcm(
+            "TCM-1",
+            "L+10d",
+            Targets::Three,
+            [6841.0, 3888.0, 0.887, 1965.0],
+            3.51e-3,
+        ),
+        tcm(
+            "TCM-2",
+            "L+60d",
+            Targets::Three,
+            [4329.0, 1898.0, 0.765, 1177.0],
+            1.34e-2,
+        ),
+        tcm(
+            "TCM-3",
+            "E-45d",
+            Targets::Entry,
+            [159.4, 171.0, -0.241, 45.70],
+            2.08e-3,
+        ),
+        tcm(
+            "TCM-4",
+            "E-15d",
+            Targets::Entry,
+            [36.49, 36.71, -0.029, 10.74],
+            6.94e-4,
+        ),
+        tcm(
+            "TCM-5",
+            "E-5d",
+            Targets::Entry,
+            [12.50, 12.66, 0.004, 3.676],
+            3.06e-4,
+        ),
+        tcm(
+            "TCM-6",
+            "E-14h",
+            Targets::Entry,
+            [1.91, 2.00, -0.164, 0.606],
+            1.0,
+        ),
     ]
 }
 

@@ -12,7 +12,7 @@ use marsnet_stats::Shard;
 use marsnet_tcm::chain::Chain;
 use marsnet_tcm::design;
 use marsnet_tcm::mc;
-use marsnet_tcm::scenario::TcmScenario;
+use marsnet_tcm::scenario::{Targets, TcmScenario};
 use marsnet_validation::{Check, Tolerance, verify};
 
 #[test]
@@ -150,17 +150,21 @@ fn property_joint_tcm12_never_worse_than_full_correction_at_tcm1_on_phoenix_miss
 /// grows: |B| now absorbs the v∞ dispersion.)
 #[test]
 fn entry_targets_hold_the_entry_fpa_that_bplane_targets_leave_to_vinf() {
-    let plain = scenario("phoenix-open");
-    let study = load::<TcmScenario>(
+    // The B-plane/time law for every TCM (the study file) against the default (entry
+    // conditions for TCM-3…6, the embedded phoenix-open scenario).
+    let plain = load::<TcmScenario>(
         &Source::from_path(std::path::Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
-            "/../../configs/studies/phoenix-open-entry-targets.toml"
+            "/../../configs/studies/phoenix-open-bplane-targets.toml"
         )))
         .expect("study file"),
         &[],
     )
     .expect("loads")
     .scenario;
+    let study = scenario("phoenix-open");
+    assert!(plain.tcms.iter().all(|t| t.targets == Targets::Three));
+    assert!(study.tcms[2..].iter().all(|t| t.targets == Targets::Entry));
     let trials: Vec<u64> = (0..5000).collect();
     let mut sigmas = Vec::new();
     for sc in [&plain, &study] {
