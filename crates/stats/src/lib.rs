@@ -92,7 +92,7 @@ pub use ellipse::CovarianceEllipse;
 pub use error::StatsError;
 pub use histogram::Histogram;
 pub use mvn::MultivariateNormal;
-pub use normal::{normal_cdf, normal_outside};
+pub use normal::{normal_cdf, normal_outside, normal_quantile};
 pub use percentile::{percentile, percentiles};
 pub use runner::{ProgressOptions, Shard, run_trials, thread_pool};
 pub use sensitivity::{first_order_saltelli, total_effect_jansen};

@@ -28,6 +28,10 @@
 //! (δX = Φ(t_eval, t0) S0 z) instead of the ellipse, and per TCM a 6 × 6 OD state covariance
 //! P_k (n = M_k Φ(t_eval, t_k) S_k z) instead of the target-space σ's ([`crate::covariance`]).
 //!
+//! Launch-vehicle depletion ([`crate::shutdown`], when PCS < 1): the sample's perigee deficit
+//! Δv_p (drawn by the caller from its own sub-stream) adds δX_deficit = Δv_p · dx_per_m_s to
+//! the injection deviation.
+//!
 //! Random draws per sample, in this order from the sample's own stream
 //! `TrialStream::new(seed, sample)`: 3 normals for the injection (6 with a covariance), then
 //! per TCM 3 for the OD error (6 with a state covariance) and 3 for the execution error (always drawn, so a sample's stream never depends on
@@ -42,6 +46,7 @@ use crate::gates::GatesModel;
 use crate::joint::{JointError, JointOptimizer};
 use crate::nominal::{critical_plane, guidance_gain};
 use crate::scenario::{Targets, TcmScenario};
+use crate::shutdown::Shutdown;
 
 /// Why the chain cannot be set up.
 #[derive(Debug, thiserror::Error)]
@@ -117,6 +122,8 @@ pub struct Chain {
     pub gates: GatesModel,
     /// Minimum burn, m/s.
     pub min_burn_m_s: f64,
+    /// The launch vehicle's command-shutdown model, when PCS < 1.
+    pub shutdown: Option<Shutdown>,
 }
 
 /// One TCM's outcome in one sample.
@@ -250,6 +257,7 @@ impl Chain {
             joint,
             gates: sc.gates.clone(),
             min_burn_m_s: sc.mc.min_burn_m_s,
+            shutdown: Shutdown::new(&sc.injection, d, crate::design::mu_m3_s2(sc)[1]),
         })
     }
 
@@ -277,11 +285,13 @@ impl Chain {
         }
     }
 
-    /// Run one sample; `stream = None` runs the deterministic chain (no injection, OD or
-    /// execution errors — the bias only).
+    /// Run one sample with the perigee velocity deficit `deficit_m_s` (0 for a commanded
+    /// shutdown; used only with a [`Shutdown`] model); `stream = None` runs the deterministic
+    /// chain (no injection, OD or execution errors — the bias only).
     pub fn run(
         &self,
         mut stream: Option<&mut TrialStream>,
+        deficit_m_s: f64,
         out: &mut Vec<TcmOutcome>,
     ) -> Result<(), JointError> {
         out.clear();
@@ -296,6 +306,11 @@ impl Chain {
         };
         let n_inj = if self.injection_map6.is_some() { 6 } else { 3 };
         let mut dx = self.injection(normals(&mut stream, n_inj));
+        if let Some(sh) = &self.shutdown
+            && deficit_m_s != 0.0
+        {
+            dx += sh.dx_per_m_s * deficit_m_s;
+        }
         for (k, t) in self.tcms.iter().enumerate() {
             let knowledge = match &t.od_state_map {
                 Some(map) => map * Vector6::from(normals(&mut stream, 6)),

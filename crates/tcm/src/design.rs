@@ -253,6 +253,8 @@ pub struct TcmDesign {
     pub fom: Fom,
     /// Φ(t_eval, t0) of the nominal.
     pub phi_eval_start: Matrix6<f64>,
+    /// The nominal's start state relative to the Earth (ICRF, m, m/s).
+    pub start_earth_relative: Vector6<f64>,
     /// The user's injection covariance in ICRF, SI (when given instead of the ellipse).
     pub injection_cov_icrf: Option<Matrix6<f64>>,
     /// Epoch of the 180° transfer angle, TDB s (None if not crossed).
@@ -593,6 +595,7 @@ pub fn run_with(
         bias,
         fom,
         phi_eval_start: phi_total,
+        start_earth_relative: rel,
         injection_cov_icrf,
         transfer_180_tdb_s: transfer_180,
         path,

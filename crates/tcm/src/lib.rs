@@ -10,6 +10,7 @@
 //! * [`joint`] — TCM-1/TCM-2 joint ΔV optimization.
 //! * [`covariance`] — user 6 × 6 injection and OD covariances (RTN or EME2000).
 //! * [`retarget`] — the deterministic ΔV at a TCM that moves the aimpoint to another site.
+//! * [`shutdown`] — the launch vehicle's probability of command shutdown: injection deficits.
 //! * [`chain`] — the linear TCM chain built from a design, shared by:
 //!   [`mc`] (`tcm mc`: per-sample records, Tables 6/10/11) and [`lincov`] (the linear
 //!   covariance analysis of the same chain).
@@ -20,7 +21,7 @@
 //! * [`study`] — `tcm design` and `tcm mc` on the engine ([`marsnet_engine::Study`]).
 //!
 //! Module layering (each imports only modules before it; none imports one that imports it
-//! back): covariance, gates, joint → scenario → edl → nominal → design → retarget → chain → lincov → mc →
+//! back): covariance, gates, joint → scenario → edl → nominal → design → retarget, shutdown → chain → lincov → mc →
 //! selection → summary → report, tables, plots, foxglove_log → study.
 
 pub mod chain;
@@ -38,6 +39,7 @@ pub mod report;
 pub mod retarget;
 pub mod scenario;
 pub mod selection;
+pub mod shutdown;
 pub mod study;
 pub mod summary;
 pub mod tables;

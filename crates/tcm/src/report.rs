@@ -299,8 +299,26 @@ pub fn mc(r: &McResults, seed: u64) -> String {
     } else {
         "\n"
     };
+    let mut extra = format!(
+        "total dV within the {:.1} m/s allocation: {:.2} % of the samples\n",
+        tot.allocation_m_s,
+        100.0 * tot.within_allocation
+    );
+    let lv = &r.launch_vehicle;
+    if lv.pcs < 1.0 {
+        extra.push_str(&format!(
+            "launch vehicle: PCS {:.2} %, {} of {} samples depleted ({:.2} %), perigee velocity deficit mean {:.2} m/s, max {:.2} m/s (stand-in: Gaussian stage capability, 1-sigma {:.1} m/s)\n",
+            100.0 * lv.pcs,
+            lv.depleted_samples,
+            r.samples,
+            100.0 * lv.depleted_fraction,
+            lv.mean_deficit_m_s,
+            lv.max_deficit_m_s,
+            lv.capability_sigma_m_s
+        ));
+    }
     format!(
-        "{t6}total dV percentiles, m/s: {}\n{joint}\n{t10}\n{t11}",
+        "{t6}total dV percentiles, m/s: {}\n{extra}{joint}\n{t10}\n{t11}",
         pct.join("  ")
     )
 }

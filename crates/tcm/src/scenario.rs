@@ -310,6 +310,17 @@ pub struct InjectionConfig {
     /// ellipse model: the deviation at encounter is Φ(t_eval, t0) δx0, δx0 ~ N(0, P0).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub covariance: Option<StateCovariance>,
+    /// Probability of command shutdown of the upper stage, in [0.5, 1] (1: the ICM alone, the
+    /// FOM's premise; PHX was loaded for 99.7 %). Below 1 a sample depletes with probability
+    /// 1 − PCS and its injection falls short ([`crate::shutdown`], a stand-in model).
+    pub pcs: f64,
+    /// 1σ of the upper stage's ΔV capability, m/s, in [0, 200] (stand-in for the provider's
+    /// deficit tables, [`crate::shutdown`]; 40 m/s, about 1 % of a second stage's ΔV, is a
+    /// value for which the paper's two open statements on Table 9 hold — ΔV99 within 56 m/s at
+    /// 99 % PCS, well above it at 95 % — not a fit to its withheld numbers).
+    pub capability_sigma_m_s: f64,
+    /// Perigee altitude of the injection, km, in [100, 2000] (the deficit is a perigee speed).
+    pub perigee_altitude_km: f64,
 }
 
 impl Default for InjectionConfig {
@@ -321,6 +332,9 @@ impl Default for InjectionConfig {
             reference_sigma_ltof_days: 4.255,
             noncritical_sigma_m_s: 0.0,
             covariance: None,
+            pcs: 1.0,
+            capability_sigma_m_s: 40.0,
+            perigee_altitude_km: 185.0,
         }
     }
 }
@@ -863,7 +877,8 @@ impl RetargetConfig {
 
 impl InjectionConfig {
     /// A 1σ ellipse up to 5e6 km with SMIA <= SMAA, a valid covariance when given, σ's >= 0
-    /// (the non-critical one at most 100 m/s).
+    /// (the non-critical one at most 100 m/s), PCS in [0.5, 1], σ_C up to 200 m/s, perigee
+    /// altitude 100 to 2000 km.
     fn validate_into(&self, mut c: Checks) {
         let smaa = Rule::left_open(0.0, 5e6, "> 0 and <= 5e6 km");
         check_field!(c, self.smaa_km, smaa);
@@ -877,6 +892,11 @@ impl InjectionConfig {
             covariance.validate(&key, c.problems());
         }
         check_field!(c, self.reference_sigma_ltof_days, NON_NEGATIVE);
+        check_field!(c, self.pcs, Rule::closed(0.5, 1.0, "between 0.5 and 1"));
+        let sigma = Rule::closed(0.0, 200.0, "between 0 and 200 m/s");
+        check_field!(c, self.capability_sigma_m_s, sigma);
+        let altitude = Rule::closed(100.0, 2000.0, "between 100 and 2000 km");
+        check_field!(c, self.perigee_altitude_km, altitude);
     }
 }
 

@@ -78,6 +78,7 @@ pub fn samples_csv(names: &[String], records: &[SampleRecord]) -> CsvTable {
         h.extend(FIELDS.iter().map(|f| format!("{p}_{f}")));
     }
     h.push("total_dv_m_s".into());
+    h.push("injection_deficit_m_s".into());
     let mut t = CsvTable::new(h);
     for r in records {
         let mut row: Vec<Cell> = vec![Cell::Int(r.sample as i64)];
@@ -88,6 +89,7 @@ pub fn samples_csv(names: &[String], records: &[SampleRecord]) -> CsvTable {
             row.push(m.dfpa_deg.into());
         }
         row.push(r.total_dv_m_s().into());
+        row.push(r.injection_deficit_m_s.into());
         t.push(row);
     }
     t
@@ -112,9 +114,10 @@ mod tests {
                 };
                 2
             ],
+            injection_deficit_m_s: 0.0,
         };
         let text = samples_csv(&names, &[rec]).to_csv_string();
         assert!(text.starts_with("sample,tcm1_dv_x_m_s"));
-        assert!(text.contains("tcm6x_dfpa_deg,total_dv_m_s\n3,0.1,"));
+        assert!(text.contains("tcm6x_dfpa_deg,total_dv_m_s,injection_deficit_m_s\n3,0.1,"));
     }
 }

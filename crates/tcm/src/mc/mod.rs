@@ -7,8 +7,9 @@
 //! Each sample runs the linear chain of [`crate::chain`] (target space, one sample at a time);
 //! the nominal and its STMs come from [`crate::design`] once; each sample is a handful of
 //! 3 × 3 and 6 × 3 products. Every sample draws from its own stream
-//! `TrialStream::new(seed, sample)` and the runner keeps sample order, so results are identical
-//! for any thread count and any sharding.
+//! `TrialStream::new(seed, sample)` (and, when PCS < 1, one uniform from
+//! `TrialStream::substream(seed, sample, 1)` for the launch vehicle) and the runner keeps sample
+//! order, so results are identical for any thread count and any sharding.
 
 pub mod record;
 pub mod results;
@@ -20,6 +21,7 @@ use crate::design::TcmDesign;
 use crate::joint::JointError;
 use crate::lincov;
 use crate::scenario::TcmScenario;
+use crate::shutdown::SHUTDOWN_SOURCE;
 use record::{SampleRecord, TcmRecord};
 use results::{Delivery, McContext, McResults};
 
@@ -54,7 +56,7 @@ pub struct McRun {
 /// [`McError`] when the deterministic chain or a LinCov ellipse fails.
 pub fn context(sc: &TcmScenario, d: &TcmDesign, chain: &Chain) -> Result<McContext, McError> {
     let mut det = Vec::new();
-    chain.run(None, &mut det)?;
+    chain.run(None, 0.0, &mut det)?;
     let lin = lincov::run(chain);
     let lincov = lin
         .iter()
@@ -92,6 +94,8 @@ pub fn context(sc: &TcmScenario, d: &TcmDesign, chain: &Chain) -> Result<McConte
         joint_tcm12: chain.joint.is_some(),
         samples_total: sc.mc.samples,
         dv_allocation_m_s: sc.mc.dv_allocation_m_s,
+        pcs: sc.injection.pcs,
+        capability_sigma_m_s: sc.injection.capability_sigma_m_s,
     })
 }
 
@@ -101,11 +105,15 @@ pub fn context(sc: &TcmScenario, d: &TcmDesign, chain: &Chain) -> Result<McConte
 /// [`JointError`] when the TCM-1/TCM-2 joint optimization fails for this sample.
 pub fn sample(chain: &Chain, seed: u64, i: u64) -> Result<SampleRecord, JointError> {
     let mut s = TrialStream::new(seed, i);
+    let deficit = chain.shutdown.as_ref().map_or(0.0, |sh| {
+        sh.deficit_m_s(TrialStream::substream(seed, i, SHUTDOWN_SOURCE).uniform())
+    });
     let mut out = Vec::with_capacity(chain.tcms.len());
-    chain.run(Some(&mut s), &mut out)?;
+    chain.run(Some(&mut s), deficit, &mut out)?;
     Ok(SampleRecord {
         sample: i,
         tcms: out.iter().map(TcmRecord::from).collect(),
+        injection_deficit_m_s: deficit,
     })
 }
 

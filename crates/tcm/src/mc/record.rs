@@ -47,6 +47,10 @@ pub struct SampleRecord {
     pub sample: u64,
     /// Per TCM, schedule order.
     pub tcms: Vec<TcmRecord>,
+    /// Perigee velocity deficit of a depleted upper stage, m/s (0: commanded shutdown;
+    /// [`crate::shutdown`]).
+    #[serde(default)]
+    pub injection_deficit_m_s: f64,
 }
 
 impl SampleRecord {

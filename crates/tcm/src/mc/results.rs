@@ -124,6 +124,27 @@ pub struct McContext {
     pub samples_total: usize,
     /// The ΔV allocation, m/s (`mc.dv_allocation_m_s`).
     pub dv_allocation_m_s: f64,
+    /// Probability of command shutdown (`injection.pcs`).
+    pub pcs: f64,
+    /// 1σ of the upper stage's ΔV capability, m/s (`injection.capability_sigma_m_s`).
+    pub capability_sigma_m_s: f64,
+}
+
+/// The launch vehicle's command shutdown in the samples ([`crate::shutdown`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LaunchVehicle {
+    /// Probability of command shutdown, the input.
+    pub pcs: f64,
+    /// 1σ of the stage's ΔV capability, m/s (the stand-in deficit model's σ).
+    pub capability_sigma_m_s: f64,
+    /// Samples whose upper stage depleted (deficit > 0).
+    pub depleted_samples: usize,
+    /// Their fraction of the samples (≈ 1 − PCS).
+    pub depleted_fraction: f64,
+    /// Mean perigee velocity deficit of the depleted samples, m/s (0 when none).
+    pub mean_deficit_m_s: f64,
+    /// Largest deficit, m/s.
+    pub max_deficit_m_s: f64,
 }
 
 /// ΔV statistics of one TCM, m/s.
@@ -218,6 +239,8 @@ pub struct McResults {
     pub tcms: Vec<TcmStats>,
     /// Total ΔV.
     pub total_dv_m_s: TotalStats,
+    /// Command shutdown and injection deficits.
+    pub launch_vehicle: LaunchVehicle,
     /// Σ P(i) Q(i+1).
     pub nnip_total: f64,
     /// Planetary-protection requirement on the total.
@@ -357,6 +380,24 @@ pub fn results(ctx: &McContext, records: &[SampleRecord]) -> Result<McResults, S
         nnip: 0.0,
     };
     let nnip_total = launch.nnip + injection.nnip + tcms.iter().map(|t| t.nnip).sum::<f64>();
+    let deficits: Vec<f64> = records
+        .iter()
+        .map(|r| r.injection_deficit_m_s)
+        .filter(|&d| d > 0.0)
+        .collect();
+    let launch_vehicle = LaunchVehicle {
+        pcs: ctx.pcs,
+        capability_sigma_m_s: ctx.capability_sigma_m_s,
+        depleted_samples: deficits.len(),
+        depleted_fraction: deficits.len() as f64 / n.max(1) as f64,
+        // (An empty f64 sum is −0.0.)
+        mean_deficit_m_s: if deficits.is_empty() {
+            0.0
+        } else {
+            deficits.iter().sum::<f64>() / deficits.len() as f64
+        },
+        max_deficit_m_s: deficits.iter().copied().fold(0.0, f64::max),
+    };
     Ok(McResults {
         samples: n,
         launch,
@@ -376,6 +417,7 @@ pub fn results(ctx: &McContext, records: &[SampleRecord]) -> Result<McResults, S
                 .count() as f64
                 / totals.len().max(1) as f64,
         },
+        launch_vehicle,
         tcms,
         nnip_total,
         nnip_requirement: NNIP_REQUIREMENT,
