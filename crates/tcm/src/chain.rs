@@ -20,6 +20,12 @@
 //!    bias along the aimpoint's B̂, else 0).
 //! 3. TCM-1/TCM-2 joint optimization (when on): TCM-1 aims at the intermediate target b that
 //!    minimises |ΔV₁| + |ΔV₂| for the estimated miss ([`crate::joint`]).
+//!    With TCM-3 added (`mc.joint_tcm3`, [`crate::joint3`]): at TCM-1 the plan over TCMs 1–3
+//!    that minimises |ΔV₁| + |ΔV₂| + |ΔV₃| with TCM-2's aimpoint b₂ at least r radially away
+//!    (ĉᵀb₂ ≥ r, ĉ = (B̂·R̂, B̂·T̂, 0) of the aimpoint, r = `mc.tcm2_radial_bias_km` when > 0,
+//!    else no constraint); at TCM-2 the TCM-2/3 plan for the miss seen then, same constraint;
+//!    TCM-3 then targets the aimpoint. The plans use the B-plane partials M Φ_k of all three
+//!    TCMs (also when TCM-3 flies entry targets, whose |B| row differs by the v∞ term only).
 //! 4. |ΔV_k| below the minimum burn: not executed (zero, no execution error). Otherwise the
 //!    executed ΔV is ΔV_k + e, e from the Gates model ([`crate::gates`]); δX += Φ_k (ΔV_k + e).
 //! 5. After each TCM: the delivery δy, δγ.
@@ -44,6 +50,7 @@ use crate::covariance::{psd_sqrt3, psd_sqrt6};
 use crate::design::TcmDesign;
 use crate::gates::GatesModel;
 use crate::joint::{JointError, JointOptimizer};
+use crate::joint3::{Joint3, Joint3Error};
 use crate::nominal::{critical_plane, guidance_gain};
 use crate::scenario::{Targets, TcmScenario};
 use crate::shutdown::Shutdown;
@@ -68,9 +75,23 @@ pub enum ChainError {
     /// The joint optimizer rejected K₁, K₂.
     #[error("TCM-1/TCM-2 joint optimization")]
     Joint(#[from] JointError),
+    /// The TCM-1/2/3 optimizer rejected K₁, K₂, K₃ or the bias.
+    #[error("TCM-1/2/3 joint optimization")]
+    Joint3(#[from] Joint3Error),
     /// No TCM.
     #[error("the schedule has no TCM")]
     Empty,
+}
+
+/// Why one sample of the chain failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SampleError {
+    /// The TCM-1/TCM-2 joint optimization.
+    #[error("TCM-1/TCM-2 joint optimization")]
+    Joint(#[from] JointError),
+    /// The TCM-1/2/3 joint optimization.
+    #[error("TCM-1/2/3 joint optimization")]
+    Joint3(#[from] Joint3Error),
 }
 
 /// One TCM of the chain, precomputed.
@@ -118,6 +139,8 @@ pub struct Chain {
     pub injection_map6: Option<nalgebra::Matrix6<f64>>,
     /// Joint optimizer of TCM-1/TCM-2, when on.
     pub joint: Option<JointOptimizer>,
+    /// Joint optimizer of TCMs 1–3, when on (replaces `joint` in the chain).
+    pub joint3: Option<Joint3>,
     /// Gates model.
     pub gates: GatesModel,
     /// Minimum burn, m/s.
@@ -241,6 +264,19 @@ impl Chain {
         } else {
             None
         };
+        let joint3 = if sc.mc.joint_tcm12 && sc.mc.joint_tcm3 && tcms.len() >= 3 {
+            let plan_k = |t: &ChainTcm| d.m * t.phi_v;
+            let r = sc.mc.tcm2_radial_bias_km * 1e3;
+            let radial = (r > 0.0).then(|| (Vector3::new(b_hat.x, b_hat.y, 0.0), r));
+            Some(Joint3::new(
+                &plan_k(&tcms[0]),
+                &plan_k(&tcms[1]),
+                &plan_k(&tcms[2]),
+                radial,
+            )?)
+        } else {
+            None
+        };
         let bias_dx = -(tcms[0].phi_v * d.bias.removal_dv3_m_s);
         Ok(Self {
             m: d.m,
@@ -255,6 +291,7 @@ impl Chain {
                 .as_ref()
                 .map(|p0| d.phi_eval_start * psd_sqrt6(p0)),
             joint,
+            joint3,
             gates: sc.gates.clone(),
             min_burn_m_s: sc.mc.min_burn_m_s,
             shutdown: Shutdown::new(&sc.injection, d, crate::design::mu_m3_s2(sc)[1]),
@@ -293,7 +330,7 @@ impl Chain {
         mut stream: Option<&mut TrialStream>,
         deficit_m_s: f64,
         out: &mut Vec<TcmOutcome>,
-    ) -> Result<(), JointError> {
+    ) -> Result<(), SampleError> {
         out.clear();
         let normals = |s: &mut Option<&mut TrialStream>, n: usize| -> [f64; 6] {
             let mut z = [0.0; 6];
@@ -320,8 +357,11 @@ impl Chain {
                 }
             };
             let estimate = t.m * dx + knowledge;
-            let mut dv = match (&self.joint, k) {
-                (Some(j), 0) => j.solve(&estimate, &self.tcms[1].offset)?.dv1,
+            let final_offset = Vector3::zeros();
+            let mut dv = match (&self.joint3, &self.joint, k) {
+                (Some(j), _, 0) => j.solve_at_tcm1(&estimate, &final_offset)?.dv1,
+                (Some(j), _, 1) => j.solve_at_tcm2(&estimate, &final_offset)?.dv2,
+                (None, Some(j), 0) => j.solve(&estimate, &self.tcms[1].offset)?.dv1,
                 _ => t.gain * (estimate - t.offset),
             };
             let z3 = normals(&mut stream, 3);

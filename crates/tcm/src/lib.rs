@@ -8,6 +8,7 @@
 //! * [`design`] — nominal, K matrices, bias and its removal, aimpoint contour, FOM.
 //! * [`gates`] — the Gates maneuver-execution-error model (Table 2).
 //! * [`joint`] — TCM-1/TCM-2 joint ΔV optimization.
+//! * [`joint3`] — TCM-1/2/3 joint ΔV optimization with a radially biased TCM-2 aimpoint.
 //! * [`covariance`] — user 6 × 6 injection and OD covariances (RTN or EME2000).
 //! * [`retarget`] — the deterministic ΔV at a TCM that moves the aimpoint to another site.
 //! * [`shutdown`] — the launch vehicle's probability of command shutdown: injection deficits.
@@ -21,7 +22,7 @@
 //! * [`study`] — `tcm design` and `tcm mc` on the engine ([`marsnet_engine::Study`]).
 //!
 //! Module layering (each imports only modules before it; none imports one that imports it
-//! back): covariance, gates, joint → scenario → edl → nominal → design → retarget, shutdown → chain → lincov → mc →
+//! back): covariance, gates, joint, joint3 → scenario → edl → nominal → design → retarget, shutdown → chain → lincov → mc →
 //! selection → summary → report, tables, plots, foxglove_log → study.
 
 pub mod chain;
@@ -31,6 +32,7 @@ pub mod edl;
 pub mod foxglove_log;
 pub mod gates;
 pub mod joint;
+pub mod joint3;
 pub mod lincov;
 pub mod mc;
 pub use marsnet_dynamics::arrival::nbody as nominal;

@@ -497,6 +497,11 @@ pub struct McConfig {
     pub seed: u64,
     /// TCM-1/TCM-2 joint optimization of |ΔV1| + |ΔV2|.
     pub joint_tcm12: bool,
+    /// Add TCM-3 to the joint optimization (needs `joint_tcm12` and three TCMs): TCM-1 and
+    /// TCM-2 minimize |ΔV1| + |ΔV2| + |ΔV3| with TCM-2's aimpoint at least
+    /// `tcm2_radial_bias_km` radially away from Mars instead of exactly there
+    /// ([`crate::joint3`]; Raofi's Close: "TCMs 1, 2, and 3 optimized together").
+    pub joint_tcm3: bool,
     /// Radial (along B̂) bias of TCM-2's aimpoint, km (Close: 500). Within ±20 000 km, about
     /// 2.7 B-plane impact radii of Mars (7452 km for PHX Open): beyond that TCM-2 aims away
     /// from Mars rather than biasing the approach, and removing even 20 000 km at TCM-3
@@ -520,6 +525,7 @@ impl Default for McConfig {
             samples: 5000,
             seed: 2007,
             joint_tcm12: true,
+            joint_tcm3: false,
             tcm2_radial_bias_km: 0.0,
             min_burn_m_s: 0.04,
             q_launch: 1.34e-6,
@@ -1100,6 +1106,17 @@ impl TcmScenario {
                         "`{}` is not distinct from an earlier TCM's name (letters and digits, ignoring case: `{p}`)",
                         m.name
                     ),
+                );
+            }
+        }
+        if self.mc.joint_tcm3 {
+            if !self.mc.joint_tcm12 {
+                let message = "adds TCM-3 to the TCM-1/2 joint optimization: needs mc.joint_tcm12 = true (or set it to false)";
+                c.push("mc.joint_tcm3", message);
+            } else if self.tcms.len() < 3 {
+                c.push(
+                    "mc.joint_tcm3",
+                    "needs at least three TCMs (set it to false)",
                 );
             }
         }

@@ -16,9 +16,8 @@ pub mod results;
 
 use marsnet_stats::{ProgressOptions, StatsError, TrialStream, run_trials};
 
-use crate::chain::{Chain, ChainError};
+use crate::chain::{Chain, ChainError, SampleError};
 use crate::design::TcmDesign;
-use crate::joint::JointError;
 use crate::lincov;
 use crate::scenario::TcmScenario;
 use crate::shutdown::SHUTDOWN_SOURCE;
@@ -31,9 +30,9 @@ pub enum McError {
     /// Setting up the chain.
     #[error("setting up the TCM chain")]
     Chain(#[from] ChainError),
-    /// The joint optimization failed for a sample.
-    #[error("TCM-1/TCM-2 joint optimization")]
-    Joint(#[from] JointError),
+    /// A sample failed (a joint optimization).
+    #[error("a sample of the TCM chain")]
+    Sample(#[from] SampleError),
     /// Statistics.
     #[error("statistics")]
     Stats(#[from] StatsError),
@@ -91,7 +90,8 @@ pub fn context(sc: &TcmScenario, d: &TcmDesign, chain: &Chain) -> Result<McConte
         q_next: sc.tcms.iter().map(|t| t.q_next).collect(),
         deterministic_dv_m_s: det.iter().map(|o| o.dv_m_s.norm()).collect(),
         lincov,
-        joint_tcm12: chain.joint.is_some(),
+        joint_tcm12: chain.joint.is_some() || chain.joint3.is_some(),
+        joint_tcm3: chain.joint3.is_some(),
         samples_total: sc.mc.samples,
         dv_allocation_m_s: sc.mc.dv_allocation_m_s,
         pcs: sc.injection.pcs,
@@ -102,8 +102,8 @@ pub fn context(sc: &TcmScenario, d: &TcmDesign, chain: &Chain) -> Result<McConte
 /// One sample.
 ///
 /// # Errors
-/// [`JointError`] when the TCM-1/TCM-2 joint optimization fails for this sample.
-pub fn sample(chain: &Chain, seed: u64, i: u64) -> Result<SampleRecord, JointError> {
+/// [`SampleError`] when a joint optimization fails for this sample.
+pub fn sample(chain: &Chain, seed: u64, i: u64) -> Result<SampleRecord, SampleError> {
     let mut s = TrialStream::new(seed, i);
     let deficit = chain.shutdown.as_ref().map_or(0.0, |sh| {
         sh.deficit_m_s(TrialStream::substream(seed, i, SHUTDOWN_SOURCE).uniform())

@@ -120,6 +120,8 @@ pub struct McContext {
     pub lincov: Vec<Delivery>,
     /// TCM-1/TCM-2 joint optimization on.
     pub joint_tcm12: bool,
+    /// TCM-3 added to the joint optimization (TCMs 1–3, [`crate::joint3`]).
+    pub joint_tcm3: bool,
     /// Samples of the whole run (all shards).
     pub samples_total: usize,
     /// The ΔV allocation, m/s (`mc.dv_allocation_m_s`).
