@@ -34,6 +34,12 @@
 //! (δX = Φ(t_eval, t0) S0 z) instead of the ellipse, and per TCM a 6 × 6 OD state covariance
 //! P_k (n = M_k Φ(t_eval, t_k) S_k z) instead of the target-space σ's ([`crate::covariance`]).
 //!
+//! Landing-site retargeting at TCM-k (`[mc.retarget]`, [`crate::retarget::mc_case`]): from
+//! TCM-k on the reference is the retargeted trajectory, so the spacecraft arrives at TCM-k
+//! off it by δX_ret = −Φ_k ΔV_ret (ΔV_ret the nonlinear deterministic retargeting), which
+//! TCM-k (with TCM-2 when k = 1 and the joint optimization is on) corrects with the rest. The
+//! retargeted trajectory's STMs and partials are taken equal to the nominal's (linear).
+//!
 //! Launch-vehicle depletion ([`crate::shutdown`], when PCS < 1): the sample's perigee deficit
 //! Δv_p (drawn by the caller from its own sub-stream) adds δX_deficit = Δv_p · dx_per_m_s to
 //! the injection deviation.
@@ -78,9 +84,23 @@ pub enum ChainError {
     /// The TCM-1/2/3 optimizer rejected K₁, K₂, K₃ or the bias.
     #[error("TCM-1/2/3 joint optimization")]
     Joint3(#[from] Joint3Error),
+    /// `[mc.retarget]` is on but the design has no retargeting.
+    #[error("landing-site retargeting")]
+    Retarget(#[from] RetargetMissing),
     /// No TCM.
     #[error("the schedule has no TCM")]
     Empty,
+}
+
+/// The retargeting of `[mc.retarget]` was not computed into the design
+/// ([`crate::retarget::mc_case`]).
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "mc.retarget names {tcm} but the design carries no retargeting (compute it with retarget::mc_case)"
+)]
+pub struct RetargetMissing {
+    /// The TCM named.
+    pub tcm: String,
 }
 
 /// Why one sample of the chain failed.
@@ -147,6 +167,9 @@ pub struct Chain {
     pub min_burn_m_s: f64,
     /// The launch vehicle's command-shutdown model, when PCS < 1.
     pub shutdown: Option<Shutdown>,
+    /// Landing-site retargeting (`[mc.retarget]`): the TCM index k and the deviation from the
+    /// retargeted trajectory that the spacecraft carries into TCM-k, −Φ_k ΔV_retarget.
+    pub retarget: Option<(usize, Vector6<f64>)>,
 }
 
 /// One TCM's outcome in one sample.
@@ -278,6 +301,18 @@ impl Chain {
             None
         };
         let bias_dx = -(tcms[0].phi_v * d.bias.removal_dv3_m_s);
+        let retarget = if sc.mc.retarget.is_off() {
+            None
+        } else {
+            let r = d.mc_retarget.as_ref().ok_or_else(|| RetargetMissing {
+                tcm: sc.mc.retarget.tcm.clone(),
+            })?;
+            let k = tcms
+                .iter()
+                .position(|t| t.name == r.tcm)
+                .ok_or_else(|| RetargetMissing { tcm: r.tcm.clone() })?;
+            Some((k, -(tcms[k].phi_v * r.dv_m_s)))
+        };
         Ok(Self {
             m: d.m,
             g: d.g_fpa,
@@ -295,6 +330,7 @@ impl Chain {
             gates: sc.gates.clone(),
             min_burn_m_s: sc.mc.min_burn_m_s,
             shutdown: Shutdown::new(&sc.injection, d, crate::design::mu_m3_s2(sc)[1]),
+            retarget,
         })
     }
 
@@ -349,6 +385,11 @@ impl Chain {
             dx += sh.dx_per_m_s * deficit_m_s;
         }
         for (k, t) in self.tcms.iter().enumerate() {
+            if let Some((kr, dxr)) = &self.retarget
+                && *kr == k
+            {
+                dx += dxr;
+            }
             let knowledge = match &t.od_state_map {
                 Some(map) => map * Vector6::from(normals(&mut stream, 6)),
                 None => {

@@ -265,6 +265,9 @@ pub struct TcmDesign {
     pub landing: Landing,
     /// The `[[retarget]]` cases (or why each failed), scenario order.
     pub retargets: Vec<Result<Retarget, String>>,
+    /// The retargeting `tcm mc` flies (`[mc.retarget]`; filled in by
+    /// [`crate::retarget::mc_case`], `None` from [`run_with`]).
+    pub mc_retarget: Option<Retarget>,
 }
 
 /// The Table 4 ellipse as a covariance of (B·R, B·T), m².
@@ -601,6 +604,7 @@ pub fn run_with(
         path,
         landing,
         retargets: Vec::new(),
+        mc_retarget: None,
         nominal,
     })
 }

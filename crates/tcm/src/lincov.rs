@@ -3,7 +3,8 @@
 //!
 //! Mean μ and covariance P of δX (at t_eval) are propagated through the chain:
 //! * injection: μ = δX_bias, P = Φ₁ (K⁺ P_B K⁺ᵀ + σ_nc² n̂n̂ᵀ) Φ₁ᵀ (or Φ(t_eval, t0) P0 Φᵀ for
-//!   a user injection covariance);
+//!   a user injection covariance); a retargeting at TCM-k adds its δX_ret to μ before TCM-k
+//!   ([`crate::chain`]); the launch-vehicle depletion (non-Gaussian) is not in LinCov;
 //! * TCM-k: ΔV = G(M_k δX + n − o) (M_k the TCM's target rows), so with A = I + Φ_k G M_k,
 //!   μ⁺ = A μ − Φ_k G o, P⁺ = A P Aᵀ + Φ_k G P_od Gᵀ Φ_kᵀ + Φ_k E[e eᵀ] Φ_kᵀ;
 //!   E[e eᵀ] = E[C_Gates(ΔV)] over ΔV ~ N(G(Mμ − o), G(M P Mᵀ + P_od)Gᵀ), evaluated by a 7³-point
@@ -49,7 +50,12 @@ pub fn run(chain: &Chain) -> Vec<LinCovRow> {
     let mut mu: Vector6<f64> = chain.bias_dx;
     let mut p: Matrix6<f64> = chain.injection_covariance();
     let mut rows = Vec::with_capacity(chain.tcms.len());
-    for t in &chain.tcms {
+    for (k, t) in chain.tcms.iter().enumerate() {
+        if let Some((kr, dxr)) = &chain.retarget
+            && *kr == k
+        {
+            mu += dxr;
+        }
         let g = t.gain;
         let dv_mean = g * (t.m * mu - t.offset);
         let dv_cov = g * (t.m * p * t.m.transpose() + t.od_cov) * g.transpose();

@@ -306,6 +306,12 @@ pub fn mc(r: &McResults, seed: u64) -> String {
         tot.allocation_m_s,
         100.0 * tot.within_allocation
     );
+    if let Some(rt) = &ctx.retarget {
+        extra.push_str(&format!(
+            "landing site retargeted at {} to {:.2} deg N, {:.2} deg E: deterministic dV {:.3} m/s (nonlinear; linear estimate {:.3} m/s), entry epoch shift {:+.1} s\n",
+            rt.tcm, rt.lat_deg, rt.lon_deg, rt.dv_m_s, rt.linear_dv_m_s, rt.entry_shift_s
+        ));
+    }
     let lv = &r.launch_vehicle;
     if lv.pcs < 1.0 {
         extra.push_str(&format!(

@@ -120,6 +120,45 @@ pub fn retarget(
     })
 }
 
+/// The retargeting `tcm mc` flies (`[mc.retarget]`) on `d`: `None` when off. The new site is
+/// relative to the nominal's landing site (its site aimpoint, or where the nominal lands).
+///
+/// # Errors
+/// [`DesignError::Scenario`] for an unknown TCM or a nominal that lands nowhere (no base for
+/// the deltas), and [`retarget`]'s errors.
+pub fn mc_case(
+    sc: &TcmScenario,
+    eph: &dyn Ephemeris,
+    d: &TcmDesign,
+) -> Result<Option<Retarget>, DesignError> {
+    let r = &sc.mc.retarget;
+    if r.is_off() {
+        return Ok(None);
+    }
+    let k = d.tcms.iter().position(|t| t.name == r.tcm).ok_or_else(|| {
+        DesignError::Scenario(format!(
+            "mc.retarget.tcm: no TCM named `{}` in the schedule",
+            r.tcm
+        ))
+    })?;
+    let base = d
+        .landing
+        .site
+        .or_else(|| d.landing.flight.as_ref().ok().map(|f| f.touchdown))
+        .ok_or_else(|| {
+            DesignError::Scenario(
+                "mc.retarget: the nominal does not land, so it has no site to retarget from".into(),
+            )
+        })?;
+    let (lat, lon) = r.site_deg(base.lat_deg(), base.lon_rad.to_degrees());
+    if !(-90.0..=90.0).contains(&lat) {
+        return Err(DesignError::Scenario(format!(
+            "mc.retarget: the new latitude {lat:.3} deg (the nominal's plus delta_lat_deg) is not within [-90, 90]"
+        )));
+    }
+    retarget(sc, eph, d, k, LatLon::from_deg(lat, lon), epoch_mode(sc)).map(Some)
+}
+
 /// The scenario's `[[retarget]]` cases on `d` (each its own result: one unreachable site does
 /// not fail the design).
 pub fn cases(

@@ -517,6 +517,94 @@ pub struct McConfig {
     /// The mission's ΔV allocation for the TCMs, m/s (Raofi Tables 7–8: 56 m/s for PHX):
     /// results give the probability that the total ΔV stays within it.
     pub dv_allocation_m_s: f64,
+    /// A landing-site retargeting flown in every sample (`[mc.retarget]`; off when its `tcm`
+    /// is empty).
+    #[serde(skip_serializing_if = "McRetarget::is_off")]
+    pub retarget: McRetarget,
+}
+
+/// The landing-site retargeting that `tcm mc` flies (Raofi Figs. 9–11): at TCM `tcm` the
+/// aimpoint moves to the site (`lat_deg`, `lon_deg`) + (`delta_lat_deg`, `delta_lon_deg`),
+/// where an absent `lat_deg`/`lon_deg` is the nominal's landing site. The deterministic ΔV is
+/// [`crate::retarget::retarget`]'s (nonlinear); every sample flies it on top of its
+/// statistical corrections ([`crate::chain`]).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct McRetarget {
+    /// The TCM that retargets, by name (empty: no retargeting).
+    pub tcm: String,
+    /// New site latitude, deg, in [-90, 90] (absent: the nominal's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lat_deg: Option<f64>,
+    /// New site east longitude, deg, in [-360, 360] (absent: the nominal's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lon_deg: Option<f64>,
+    /// Added to the latitude, deg, in [-180, 180] (the sum must be a latitude).
+    pub delta_lat_deg: f64,
+    /// Added to the longitude, deg, in [-360, 360].
+    pub delta_lon_deg: f64,
+}
+
+impl McRetarget {
+    /// No retargeting (`tcm` empty).
+    pub fn is_off(&self) -> bool {
+        self.tcm.is_empty()
+    }
+
+    /// The new site, deg, from the nominal's landing site (`base_lat_deg`, `base_lon_deg`).
+    pub fn site_deg(&self, base_lat_deg: f64, base_lon_deg: f64) -> (f64, f64) {
+        (
+            self.lat_deg.unwrap_or(base_lat_deg) + self.delta_lat_deg,
+            self.lon_deg.unwrap_or(base_lon_deg) + self.delta_lon_deg,
+        )
+    }
+
+    /// A TCM of the schedule (`names`), values in range; with both absolute keys, the site.
+    fn validate_into(&self, mut c: Checks, names: &[&str]) {
+        if self.is_off() {
+            return;
+        }
+        if !names.contains(&self.tcm.as_str()) {
+            let (allowed, got) = (names.join(", "), &self.tcm);
+            let message =
+                format!("must name a [[tcm]] ({allowed}), or be \"\" for none (got `{got}`)");
+            c.push("tcm", message);
+        }
+        if let Some(lat) = self.lat_deg {
+            c.check(
+                "lat_deg",
+                lat,
+                Rule::closed(-90.0, 90.0, "between -90 and 90 deg"),
+            );
+        }
+        if let Some(lon) = self.lon_deg {
+            c.check(
+                "lon_deg",
+                lon,
+                Rule::closed(-360.0, 360.0, "between -360 and 360 deg"),
+            );
+        }
+        check_field!(
+            c,
+            self.delta_lat_deg,
+            Rule::closed(-180.0, 180.0, "between -180 and 180 deg")
+        );
+        check_field!(
+            c,
+            self.delta_lon_deg,
+            Rule::closed(-360.0, 360.0, "between -360 and 360 deg")
+        );
+        if let Some(lat) = self.lat_deg {
+            let sum = lat + self.delta_lat_deg;
+            let ok = (-90.0..=90.0).contains(&sum);
+            c.require(
+                "delta_lat_deg",
+                self.delta_lat_deg,
+                ok,
+                "lat_deg + delta_lat_deg within [-90, 90]",
+            );
+        }
+    }
 }
 
 impl Default for McConfig {
@@ -531,6 +619,7 @@ impl Default for McConfig {
             q_launch: 1.34e-6,
             q_injection: 7.03e-4,
             dv_allocation_m_s: 56.0,
+            retarget: McRetarget::default(),
         }
     }
 }
@@ -1159,6 +1248,9 @@ impl Validate for TcmScenario {
                 edl.validate_into(c.section("edl"));
             }
             let names: Vec<&str> = self.tcms.iter().map(|m| m.name.as_str()).collect();
+            self.mc
+                .retarget
+                .validate_into(c.section("mc.retarget"), &names);
             c.require(
                 "retarget",
                 self.retargets.len(),

@@ -131,8 +131,14 @@ impl Study for Mc {
     fn design(&self, ctx: &Context<'_, TcmScenario>) -> Result<McDesign, StudyError> {
         let sc = ctx.scenario;
         let (eph, launch, arrival) = ephemeris(sc)?;
-        let d = design::run_with(sc, &eph, launch, arrival, Scope::MonteCarlo)
+        let mut d = design::run_with(sc, &eph, launch, arrival, Scope::MonteCarlo)
             .map_err(|e| StudyError::analysis("designing the trajectory", e))?;
+        d.mc_retarget = crate::retarget::mc_case(sc, &eph, &d).map_err(|e| {
+            StudyError::analysis(
+                format!("retargeting the landing site at {}", sc.mc.retarget.tcm),
+                e,
+            )
+        })?;
         let chain =
             Chain::new(sc, &d).map_err(|e| StudyError::analysis("setting up the TCM chain", e))?;
         let context = mc::context(sc, &d, &chain)
@@ -160,9 +166,8 @@ impl Study for Mc {
     }
 
     fn trial(&self, run: Run<'_, Self>, seed: u64, index: u64) -> Result<SampleRecord, StudyError> {
-        mc::sample(&run.design.chain, seed, index).map_err(|e| {
-            StudyError::analysis(format!("sample {index}: TCM-1/TCM-2 joint optimization"), e)
-        })
+        mc::sample(&run.design.chain, seed, index)
+            .map_err(|e| StudyError::analysis(format!("sample {index}: joint TCM optimization"), e))
     }
 
     fn results(

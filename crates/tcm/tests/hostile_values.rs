@@ -142,3 +142,36 @@ fn refuses_unbounded_injection_execution_and_convergence_values() {
         ("trajectory.tol_t_s=1e9", "trajectory.tol_t_s", "<= 60 s"),
     ]);
 }
+
+#[test]
+fn refuses_unknown_retarget_tcm_out_of_range_shifts_pcs_and_stage_sigma() {
+    assert_refused(&[
+        (
+            "mc.retarget.tcm=\"TCM-9\"",
+            "mc.retarget.tcm",
+            "must name a [[tcm]] (TCM-1, TCM-2, TCM-3, TCM-4, TCM-5, TCM-6)",
+        ),
+        (
+            "mc.retarget={tcm=\"TCM-1\", delta_lon_deg=1e9}",
+            "mc.retarget.delta_lon_deg",
+            "between -360 and 360 deg",
+        ),
+        (
+            "mc.retarget={tcm=\"TCM-1\", lat_deg=80.0, delta_lat_deg=20.0}",
+            "mc.retarget.delta_lat_deg",
+            "lat_deg + delta_lat_deg within [-90, 90]",
+        ),
+        ("injection.pcs=0.2", "injection.pcs", "between 0.5 and 1"),
+        (
+            "injection.capability_sigma_m_s=1e6",
+            "injection.capability_sigma_m_s",
+            "between 0 and 200 m/s",
+        ),
+    ]);
+    let open = Source::embedded("phoenix-open", "tcm").expect("embedded");
+    let m = load_with(&open, &["mc.joint_tcm3=true", "mc.joint_tcm12=false"]).expect_err("tcm3");
+    assert!(
+        m.contains("key `mc.joint_tcm3`: adds TCM-3 to the TCM-1/2 joint optimization"),
+        "{m}"
+    );
+}

@@ -1,5 +1,6 @@
 //! The trade's figures: each metric against the varied key (one key), a heat map over two
-//! numeric keys, or lines against the last key, one per value of the others.
+//! numeric keys, or lines against the last key, one per value of the others. A key whose
+//! values are not numbers is a categorical axis labelled with its values.
 
 use std::path::Path;
 
@@ -13,15 +14,29 @@ use crate::results::{PointOut, TradeResults};
 /// At most this many lines in one figure (the others are left to trade.csv).
 const MAX_LINES: usize = 12;
 
-/// The x coordinate of each value of a key and the axis label: the numbers themselves; for
-/// text values with one number each (`"L+5d"`), those numbers; otherwise the value's index.
-fn axis(key: &str, values: &[Value]) -> (Vec<f64>, String) {
+/// A key's axis: the x coordinate of each value, the axis label, and tick labels for a
+/// categorical axis (empty for a numeric one).
+type KeyAxis = (Vec<f64>, String, Vec<(f64, String)>);
+
+/// The tick text of a categorical value: a string without its quotes (`(none)` when empty),
+/// anything else as TOML/JSON prints it.
+fn category(v: &Value) -> String {
+    match v.as_str() {
+        Some("") => "(none)".to_string(),
+        Some(s) => s.to_string(),
+        None => v.to_string(),
+    }
+}
+
+/// The axis of a key: the numbers themselves; for text values with one number each
+/// (`"L+5d"`), those numbers; otherwise the value's index, labelled with the value.
+fn axis(key: &str, values: &[Value]) -> KeyAxis {
     if let Some(x) = values
         .iter()
         .map(Value::as_f64)
         .collect::<Option<Vec<f64>>>()
     {
-        return (x, key.to_string());
+        return (x, key.to_string(), Vec::new());
     }
     let one_number = |v: &Value| -> Option<f64> {
         let s = v.as_str()?;
@@ -43,13 +58,17 @@ fn axis(key: &str, values: &[Value]) -> (Vec<f64>, String) {
             return (
                 x,
                 format!("{key} (the number in {} …)", examples.join(", ")),
+                Vec::new(),
             );
         }
     }
-    (
-        (0..values.len()).map(|i| i as f64).collect(),
-        format!("{key} (index of its value, see trade.csv)"),
-    )
+    let x: Vec<f64> = (0..values.len()).map(|i| i as f64).collect();
+    let ticks = x
+        .iter()
+        .zip(values)
+        .map(|(x, v)| (*x, category(v)))
+        .collect();
+    (x, key.to_string(), ticks)
 }
 
 fn strictly_increasing(x: &[f64]) -> bool {
@@ -80,7 +99,7 @@ pub fn write(dir: &Path, r: &TradeResults) -> Result<(), PlotError> {
     let Some(last) = r.parameters.last() else {
         return Ok(());
     };
-    let (x_last, x_label) = axis(&last.key, &last.values);
+    let (x_last, x_label, x_ticks) = axis(&last.key, &last.values);
     let nl = last.values.len();
     // The points by grid index (a shard holds only some of them: the others are not drawn).
     let total: usize = r.parameters.iter().map(|p| p.values.len()).product();
@@ -100,8 +119,10 @@ pub fn write(dir: &Path, r: &TradeResults) -> Result<(), PlotError> {
         let title = format!("{}: {m}", r.command);
         if n == 2 {
             let first = &r.parameters[0];
-            let (y, y_label) = axis(&first.key, &first.values);
+            let (y, y_label, y_ticks) = axis(&first.key, &first.values);
             if strictly_increasing(&x_last)
+                && x_ticks.is_empty()
+                && y_ticks.is_empty()
                 && strictly_increasing(&y)
                 && x_last.len() > 1
                 && y.len() > 1
@@ -161,6 +182,7 @@ pub fn write(dir: &Path, r: &TradeResults) -> Result<(), PlotError> {
             x_label: x_label.clone(),
             y_label: m.clone(),
             series,
+            x_tick_labels: x_ticks.clone(),
             ..Chart::default()
         };
         marsnet_output::plot::render_nonempty(&chart, dir, &stem)?;

@@ -683,6 +683,19 @@ pub(crate) fn prepare_chart_with_key(chart: &Chart, key_w: u32) -> Result<Figure
         key_w,
         |w, h| internal_ranges(chart, w, h),
     )?;
+    if !chart.x_tick_labels.is_empty() {
+        let (lo, hi) = (fig.x.lo, fig.x.hi);
+        let inside: Vec<&(f64, String)> = chart
+            .x_tick_labels
+            .iter()
+            .filter(|(x, _)| (lo..=hi).contains(x))
+            .collect();
+        fig.x.ticks = scale::Ticks {
+            major: inside.iter().map(|(x, _)| *x).collect(),
+            labels: inside.iter().map(|(_, l)| l.clone()).collect(),
+            minor: Vec::new(),
+        };
+    }
     let xr = (fig.x.lo, fig.x.hi);
     let yr = (fig.y.lo, fig.y.hi);
 

@@ -331,6 +331,7 @@ pub(crate) fn prepare_grid(g: &GridChart) -> Result<Figure, PlotError> {
         ref_lines: g.ref_lines.clone(),
         bands: Vec::new(),
         log_y: false,
+        x_tick_labels: Vec::new(),
         width_px: g.width_px,
         height_px: g.height_px,
     };

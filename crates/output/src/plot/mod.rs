@@ -296,6 +296,9 @@ pub struct Chart {
     pub bands: Vec<Band>,
     /// Logarithmic y axis (points with y ≤ 0 are skipped).
     pub log_y: bool,
+    /// Categorical x axis: these labels at these x positions replace the numeric ticks
+    /// (empty = numeric ticks).
+    pub x_tick_labels: Vec<(f64, String)>,
     /// Image width in pixels (the SVG uses the same user units).
     pub width_px: u32,
     /// Image height in pixels.
@@ -315,6 +318,7 @@ impl Default for Chart {
             ref_lines: Vec::new(),
             bands: Vec::new(),
             log_y: false,
+            x_tick_labels: Vec::new(),
             width_px: 900,
             height_px: 650,
         }

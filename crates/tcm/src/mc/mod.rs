@@ -22,7 +22,7 @@ use crate::lincov;
 use crate::scenario::TcmScenario;
 use crate::shutdown::SHUTDOWN_SOURCE;
 use record::{SampleRecord, TcmRecord};
-use results::{Delivery, McContext, McResults};
+use results::{Delivery, McContext, McResults, RetargetInfo};
 
 /// Why `tcm mc` failed.
 #[derive(Debug, thiserror::Error)]
@@ -96,6 +96,14 @@ pub fn context(sc: &TcmScenario, d: &TcmDesign, chain: &Chain) -> Result<McConte
         dv_allocation_m_s: sc.mc.dv_allocation_m_s,
         pcs: sc.injection.pcs,
         capability_sigma_m_s: sc.injection.capability_sigma_m_s,
+        retarget: d.mc_retarget.as_ref().map(|r| RetargetInfo {
+            tcm: r.tcm.clone(),
+            lat_deg: r.site.lat_deg(),
+            lon_deg: r.site.lon_rad.to_degrees(),
+            dv_m_s: r.dv_m_s.norm(),
+            linear_dv_m_s: r.linear_dv_m_s.norm(),
+            entry_shift_s: r.solution.entry_tdb_s - d.nominal.entry_tdb_s,
+        }),
     })
 }
 

@@ -130,6 +130,26 @@ pub struct McContext {
     pub pcs: f64,
     /// 1σ of the upper stage's ΔV capability, m/s (`injection.capability_sigma_m_s`).
     pub capability_sigma_m_s: f64,
+    /// The landing-site retargeting every sample flies (`[mc.retarget]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub retarget: Option<RetargetInfo>,
+}
+
+/// The retargeting of `[mc.retarget]` (its deterministic part; [`crate::retarget`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RetargetInfo {
+    /// The TCM.
+    pub tcm: String,
+    /// New site latitude, deg.
+    pub lat_deg: f64,
+    /// New site east longitude, deg.
+    pub lon_deg: f64,
+    /// |ΔV| of the nonlinear retargeting alone (no errors), m/s.
+    pub dv_m_s: f64,
+    /// |K⁻¹Δy|, the linear estimate with the TCM's B-plane partials, m/s.
+    pub linear_dv_m_s: f64,
+    /// Entry epoch shift of the new aimpoint, s.
+    pub entry_shift_s: f64,
 }
 
 /// The launch vehicle's command shutdown in the samples ([`crate::shutdown`]).

@@ -23,10 +23,13 @@ pub fn quiet() -> ProgressOptions {
 }
 
 /// The design of `sc` for the Monte Carlo (`design::Scope::MonteCarlo`), on the scenario's
-/// ephemeris, launch and arrival.
+/// ephemeris, launch and arrival, with its `[mc.retarget]` (as `tcm mc` designs it).
 pub fn mc_design(sc: &TcmScenario) -> TcmDesign {
     let (eph, launch, arrival) = design::ephemeris(sc).expect("ephemeris");
-    design::run_with(sc, &eph, launch, arrival, design::Scope::MonteCarlo).expect("design")
+    let mut d =
+        design::run_with(sc, &eph, launch, arrival, design::Scope::MonteCarlo).expect("design");
+    d.mc_retarget = marsnet_tcm::retarget::mc_case(sc, &eph, &d).expect("mc retarget");
+    d
 }
 
 /// PHX Open with the two nonlinear parts of the chain that LinCov does not model switched
