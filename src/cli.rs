@@ -85,7 +85,7 @@ pub enum Command {
 const COMMAND_LIST: &str = "\
 Commands:
   marsnet target sweep | design | mc     probe-network delivery (Albert & Schaub)
-  marsnet tcm design | mc                TCM delivery analysis (Raofi, Phoenix)
+  marsnet tcm design | mc | budget       TCM delivery analysis (Raofi, Phoenix)
   marsnet link design | mc               EDL relay links (Wallace et al., InSight)
   marsnet trade COMMAND --vary K=V... --metric PATH...   an analysis over a grid of values
   marsnet trade --config STUDY.toml      the same from a study file's [trade] table
@@ -143,6 +143,11 @@ pub enum TcmCommand {
     /// errors, TCM-1/2 joint optimization): dV statistics, delivery accuracy after each TCM
     /// beside a linear covariance analysis, non-nominal impact probability.
     Mc(TcmMcArgs),
+    /// Table 7: the mission TCM dV budget per trajectory (budget.trajectories, or this
+    /// scenario): the dV99 of tcm mc plus the line items (site retargeting within the region,
+    /// the final TCM delayed, design margin), each a variant Monte Carlo, and the margin
+    /// against mc.dv_allocation_m_s.
+    Budget(RunArgs),
 }
 
 /// The Monte Carlo flags every `mc` subcommand shares (the trial count has the paper's word:

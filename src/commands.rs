@@ -40,6 +40,7 @@ pub fn tcm(cmd: &TcmCommand, ui: &Ui) -> Result<(), Failure> {
     match cmd {
         TcmCommand::Design(a) => execute("tcm design", &request(a, None, None), ui),
         TcmCommand::Mc(a) => execute("tcm mc", &request(&a.run, a.samples, Some(&a.mc)), ui),
+        TcmCommand::Budget(a) => execute("tcm budget", &request(a, None, None), ui),
     }
 }
 

@@ -146,3 +146,79 @@ fn cli_tcm_mc_60_samples_three_shards_merged_write_every_file_of_the_unsharded_r
         same.plots
     );
 }
+
+/// Truth: Raofi 2007, Table 7 and its text: the TCM-1 retargeting within the region is
+/// "estimated to be 0.0 m/s" (negligible within ±10° longitude, ±3.5° latitude) and "the
+/// mission-total ΔV cost for this delay [TCM-6 at E−6 h] across the launch period is
+/// estimated to be approximately 0.5 m/s". Checked on the shipped study file (Open, Day 16,
+/// Close): every retargeting line within 0.5 m/s of 0, every delay line within 0.3 m/s of
+/// 0.5; the budget's CBE is `tcm mc`'s ΔV99 of the same trajectory exactly, its delay line the
+/// TCM-6X study's ΔV99 minus it; the requirement is the largest total. A trajectory that is
+/// neither embedded nor a file is refused (exit 2) naming it.
+#[test]
+fn cli_tcm_budget_reproduces_the_table7_line_items_of_the_paper() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let study = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/studies/phoenix-budget.toml"
+    );
+    let out = marsnet_ok(
+        &["tcm", "budget", "--config", study, "--out", "b"],
+        tmp.path(),
+    );
+    println!("{}", text(&out.stdout));
+    let s = assert_run(
+        &tmp.path().join("b"),
+        "tcm budget",
+        study,
+        &["budget.csv", "run.mcap"],
+    );
+    let r = &s["results"];
+    let cols = r["trajectories"].as_array().expect("columns");
+    assert_eq!(cols.len(), 3);
+    let mut worst = 0.0_f64;
+    for c in cols {
+        let name = c["trajectory"].as_str().expect("name");
+        let retarget = c["retarget"]["difference_m_s"].as_f64().expect("retarget");
+        let delay = c["delayed"]["difference_m_s"].as_f64().expect("delay");
+        println!(
+            "{name}: retargeting within the region {retarget:+.3} m/s, TCM-6 at E-6h {delay:+.3} m/s (paper: 0.0, ~0.5)"
+        );
+        assert!(retarget.abs() <= 0.5, "{name}: {retarget}");
+        assert!((delay - 0.5).abs() <= 0.3, "{name}: {delay}");
+        worst = worst.max(c["total_dv99_m_s"].as_f64().expect("total"));
+    }
+    assert_eq!(r["requirement_dv99_m_s"].as_f64(), Some(worst));
+    // The CBE and the delay line against the plain runs.
+    let open = &cols[0];
+    marsnet_ok(&["tcm", "mc", "--out", "mc"], tmp.path());
+    let tcm6x = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/configs/studies/phoenix-open-tcm6x.toml"
+    );
+    marsnet_ok(
+        &["tcm", "mc", "--config", tcm6x, "--out", "mc6x"],
+        tmp.path(),
+    );
+    let p99 = |d: &str| summary(&tmp.path().join(d))["results"]["total_dv_m_s"]["p99"].as_f64();
+    assert_eq!(open["cbe_dv99_m_s"].as_f64(), p99("mc"));
+    assert_eq!(
+        open["delayed"]["variant_dv99_m_s"].as_f64(),
+        p99("mc6x"),
+        "the budget's TCM-6 at E-6h run is the TCM-6X study's"
+    );
+    marsnet_fails(
+        &[
+            "tcm",
+            "budget",
+            "--set",
+            "budget.trajectories=[\"nowhere.toml\"]",
+            "--out",
+            "x",
+        ],
+        tmp.path(),
+        2,
+        &["trajectory `", "nowhere.toml"],
+    );
+    assert!(!tmp.path().join("x").exists());
+}

@@ -5,7 +5,7 @@ building blocks.
 >>> run = marsnet.run("tcm mc", trials=500, seed=1)
 >>> run.results["total_dv_m_s"]["p99"]
 
-Commands: ``target sweep|design|mc``, ``tcm design|mc``, ``link design|mc``. A run writes the
+Commands: ``target sweep|design|mc``, ``tcm design|mc|budget``, ``link design|mc``. A run writes the
 CLI's folder (summary.json, CSV tables, run.mcap, plots); :class:`Run` reads it back.
 """
 

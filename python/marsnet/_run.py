@@ -94,7 +94,7 @@ def run(
 
     Args:
         command: ``"target sweep"``, ``"target design"``, ``"target mc"``, ``"tcm design"``,
-            ``"tcm mc"``, ``"link design"`` or ``"link mc"``.
+            ``"tcm mc"``, ``"tcm budget"``, ``"link design"`` or ``"link mc"``.
         scenario: an embedded scenario by name (``--scenario``), e.g. ``"phoenix-close"``.
         config: a scenario file (``--config``).
         set: scenario overrides (``--set``), e.g. ``{"probe.beta_kg_m2": 12}``.

@@ -36,6 +36,7 @@ SIZES = {
     "target mc": {"trials": 24},
     "tcm design": {},
     "tcm mc": {"trials": 300},
+    "tcm budget": {},
     "link design": {},
     "link mc": {"trials": 12},
 }

@@ -12,12 +12,13 @@ use marsnet_tcm::study as tcm;
 use marsnet_trade::{PointRunner, Runner, Trade};
 
 /// Every command name, in the order `--help` lists them.
-pub const COMMANDS: [&str; 7] = [
+pub const COMMANDS: [&str; 8] = [
     "target sweep",
     "target design",
     "target mc",
     "tcm design",
     "tcm mc",
+    "tcm budget",
     "link design",
     "link mc",
 ];
@@ -74,6 +75,7 @@ pub fn with_study<V: Visit>(command: &str, v: V) -> Result<V::Output, EngineErro
         ["target", "mc"] => v.visit(target::Mc),
         ["tcm", "design"] => v.visit(tcm::Design),
         ["tcm", "mc"] => v.visit(tcm::Mc),
+        ["tcm", "budget"] => v.visit(tcm::Budget),
         ["link", "design"] => v.visit(link::Design),
         ["link", "mc"] => v.visit(link::Mc),
         ["trade"] => v.visit(TRADE),

@@ -15,6 +15,7 @@
 //! * [`chain`] — the linear TCM chain built from a design, shared by:
 //!   [`mc`] (`tcm mc`: per-sample records, Tables 6/10/11) and [`lincov`] (the linear
 //!   covariance analysis of the same chain).
+//! * [`budget`] — `tcm budget`: the mission ΔV budget (Table 7) from variant Monte Carlos.
 //! * [`selection`] — the statistical aimpoint selection (Monte Carlo ΔV99 of contour points)
 //!   and the whole `tcm design`.
 //! * [`summary`] — the results of `tcm design`; [`report`], [`tables`], [`plots`],
@@ -22,9 +23,10 @@
 //! * [`study`] — `tcm design` and `tcm mc` on the engine ([`marsnet_engine::Study`]).
 //!
 //! Module layering (each imports only modules before it; none imports one that imports it
-//! back): covariance, gates, joint, joint3 → scenario → edl → nominal → design → retarget, shutdown → chain → lincov → mc →
+//! back): covariance, gates, joint, joint3 → scenario → edl → nominal → design → retarget, shutdown → chain → lincov → mc → budget →
 //! selection → summary → report, tables, plots, foxglove_log → study.
 
+pub mod budget;
 pub mod chain;
 pub mod covariance;
 pub mod design;

@@ -1,8 +1,10 @@
-//! The human reports of `tcm design` and `tcm mc` (stdout, and the `/log` lines of run.mcap),
-//! formatted from the typed results only: every number and verdict printed is a field of
-//! [`DesignSummary`] or [`McResults`].
+//! The human reports of `tcm design`, `tcm mc` and `tcm budget` (stdout, and the `/log` lines
+//! of run.mcap), formatted from the typed results only: every number and verdict printed is a
+//! field of [`DesignSummary`], [`McResults`] or [`BudgetResults`].
 
 use marsnet_output::TextTable;
+
+use crate::budget::{BudgetResults, LineItem};
 
 use crate::mc::results::{Delivery, McResults};
 use crate::summary::DesignSummary;
@@ -328,5 +330,53 @@ pub fn mc(r: &McResults, seed: u64) -> String {
     format!(
         "{t6}total dV percentiles, m/s: {}\n{extra}{joint}\n{t10}\n{t11}",
         pct.join("  ")
+    )
+}
+
+/// The report of `tcm budget`: Table 7 with one column per trajectory.
+pub fn budget(r: &BudgetResults) -> String {
+    let mut header = vec!["item".to_string()];
+    header.extend(r.trajectories.iter().map(|c| c.trajectory.clone()));
+    let mut t = TextTable::new(
+        "TCM total dV budget, m/s  [Raofi Table 7; dV99 = total dV at 99 % probability; line items = variant dV99 - base dV99, at least 0]",
+        header,
+    );
+    let row = |label: &str, f: &dyn Fn(&crate::budget::Column) -> String| {
+        let mut cells = vec![label.to_string()];
+        cells.extend(r.trajectories.iter().map(f));
+        cells
+    };
+    let item = |i: &Option<LineItem>| {
+        i.as_ref().map_or("-".to_string(), |i| {
+            format!("{:.2} ({:+.2})", i.cost_m_s, i.difference_m_s)
+        })
+    };
+    let what = |f: &dyn Fn(&crate::budget::Column) -> &Option<LineItem>, none: &str| {
+        r.trajectories
+            .iter()
+            .find_map(|c| f(c).as_ref().map(|i| i.what.clone()))
+            .unwrap_or_else(|| none.to_string())
+    };
+    t.push(row("launch", &|c| c.launch_utc[..10].to_string()));
+    t.push(row("entry", &|c| c.entry_utc[..10].to_string()));
+    t.push(row("TCM-1", &|c| c.first_tcm_time.clone()));
+    t.push(row("mission total dV99 (CBE, tcm mc)", &|c| {
+        format!("{:.2}", c.cbe_dv99_m_s)
+    }));
+    let retarget = what(&|c| &c.retarget, "landing site retargeting");
+    t.push(row(&retarget, &|c| item(&c.retarget)));
+    let delayed = what(&|c| &c.delayed, "final TCM delayed");
+    t.push(row(&delayed, &|c| item(&c.delayed)));
+    t.push(row("mission design margin", &|c| {
+        format!("{:.2}", c.design_margin_m_s)
+    }));
+    t.push(row("total dV99", &|c| format!("{:.2}", c.total_dv99_m_s)));
+    t.push(row(
+        &format!("margin relative to {:.0} m/s", r.allocation_m_s),
+        &|c| format!("{:.2}", c.margin_m_s),
+    ));
+    format!(
+        "{t}mission requirement (the most demanding trajectory, {}): {:.2} m/s; margin against the {:.1} m/s allocation: {:.2} m/s\n",
+        r.requirement_trajectory, r.requirement_dv99_m_s, r.allocation_m_s, r.margin_m_s
     )
 }

@@ -653,6 +653,107 @@ pub struct TcmScenario {
     /// Landing-site retargeting cases (TOML `[[retarget]]` tables; [`crate::retarget`]).
     #[serde(rename = "retarget", skip_serializing_if = "Vec::is_empty")]
     pub retargets: Vec<RetargetConfig>,
+    /// The ΔV budget's line items (`tcm budget`, [`crate::budget`]; Raofi Table 7).
+    #[serde(skip_serializing_if = "BudgetConfig::is_default")]
+    pub budget: BudgetConfig,
+}
+
+/// Most trajectories in one `tcm budget`.
+pub const MAX_BUDGET_TRAJECTORIES: usize = 12;
+
+/// The line items of the mission ΔV budget (Raofi Table 7) that `tcm budget` adds to each
+/// trajectory's ΔV99 ([`crate::budget`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BudgetConfig {
+    /// The trajectories (columns): embedded `tcm` scenarios by name or scenario files (relative
+    /// to this file); empty: this scenario alone.
+    pub trajectories: Vec<String>,
+    /// The landing-site retargeting within the selected region (the "TCM-1 Landing Site
+    /// Retargeting" line): flown in every sample of its run; `tcm` a TCM's name, `first` or
+    /// `last` of the schedule, or empty to leave the line out. Default: the first TCM, +3.5°
+    /// latitude and +10° longitude (the corner of the paper's ±3.5°, ±10° region).
+    pub retarget: McRetarget,
+    /// The TCM whose delay is budgeted (the "TCM-6 delayed to E−6 h" line): a name, `first`,
+    /// `last` (default) or empty for none.
+    pub delayed_tcm: String,
+    /// Its delayed time (a TCM time, e.g. `E-6h`).
+    pub delayed_time: String,
+    /// The mission design margin line, m/s, in [0, 1000] (Phoenix: 0, none maintained).
+    pub design_margin_m_s: f64,
+}
+
+impl Default for BudgetConfig {
+    fn default() -> Self {
+        Self {
+            trajectories: Vec::new(),
+            retarget: McRetarget {
+                tcm: "first".into(),
+                lat_deg: None,
+                lon_deg: None,
+                delta_lat_deg: 3.5,
+                delta_lon_deg: 10.0,
+            },
+            delayed_tcm: "last".into(),
+            delayed_time: "E-6h".into(),
+            design_margin_m_s: 0.0,
+        }
+    }
+}
+
+impl BudgetConfig {
+    /// The defaults (left out of a resolved scenario).
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// The TCM name `word` stands for in `tcms`: `first`/`last` of the schedule, else itself.
+    pub fn tcm_name(word: &str, tcms: &[TcmConfig]) -> String {
+        let pick = match word {
+            "first" => tcms.first(),
+            "last" => tcms.last(),
+            _ => None,
+        };
+        pick.map_or_else(|| word.to_string(), |t| t.name.clone())
+    }
+
+    /// At most [`MAX_BUDGET_TRAJECTORIES`] non-empty trajectory names; the retargeting and the
+    /// delayed TCM valid for `names` (this scenario's schedule; another trajectory's is
+    /// checked when it is loaded), a delayed time that parses, a margin from 0 to 1000 m/s.
+    fn validate_into(&self, mut c: Checks, names: &[&str]) {
+        let n = self.trajectories.len();
+        let allowed = "at most 12 trajectories";
+        c.require("trajectories", n, n <= MAX_BUDGET_TRAJECTORIES, allowed);
+        for (k, t) in self.trajectories.iter().enumerate() {
+            if t.trim().is_empty() {
+                c.push(
+                    format!("trajectories[{k}]"),
+                    "must name an embedded tcm scenario or a scenario file (got an empty string)",
+                );
+            }
+        }
+        if self.trajectories.is_empty() {
+            let mut with_words = names.to_vec();
+            with_words.extend(["first", "last"]);
+            self.retarget
+                .validate_into(c.section("retarget"), &with_words);
+            let t = self.delayed_tcm.as_str();
+            if !t.is_empty() && !with_words.contains(&t) {
+                let message = format!(
+                    "must name a [[tcm]] ({}), `first`, `last`, or be \"\" for none (got `{t}`)",
+                    names.join(", ")
+                );
+                c.push("delayed_tcm", message);
+            }
+        }
+        if !self.delayed_tcm.is_empty()
+            && let Err(e) = RelativeTime::parse(&self.delayed_time)
+        {
+            c.push("delayed_time", e.to_string());
+        }
+        let margin = Rule::closed(0.0, 1000.0, "between 0 and 1000 m/s");
+        check_field!(c, self.design_margin_m_s, margin);
+    }
 }
 
 /// One retargeting case: the deterministic ΔV at a TCM that moves the aimpoint from the
@@ -700,6 +801,7 @@ impl Default for TcmScenario {
             mc: McConfig::default(),
             edl: None,
             retargets: Vec::new(),
+            budget: BudgetConfig::default(),
         }
     }
 }
@@ -1228,6 +1330,13 @@ impl TcmScenario {
 impl Validate for TcmScenario {
     fn resolve_paths(&mut self, base: &std::path::Path) {
         resolve_path(&mut self.ephemeris.spk_file, base);
+        for t in &mut self.budget.trajectories {
+            if marsnet_scenario::embedded(t).is_err() {
+                let mut p = Some(std::mem::take(t));
+                resolve_path(&mut p, base);
+                *t = p.unwrap_or_default();
+            }
+        }
     }
 
     fn validate(&self) -> Vec<Invalid> {
@@ -1251,6 +1360,7 @@ impl Validate for TcmScenario {
             self.mc
                 .retarget
                 .validate_into(c.section("mc.retarget"), &names);
+            self.budget.validate_into(c.section("budget"), &names);
             c.require(
                 "retarget",
                 self.retargets.len(),

@@ -14,6 +14,7 @@ use marsnet_engine::{
     Context, Done, Outputs, Run, Study, StudyError, StudyInfo, all_within, finite,
 };
 
+use crate::budget::{self, BudgetResults};
 use crate::chain::Chain;
 use crate::design::{self, Scope, TcmDesign};
 use crate::mc;
@@ -195,6 +196,60 @@ impl Study for Mc {
             .collect();
         foxglove_log::write_mc(out.mcap(), results, records, &lines).map_err(StudyError::output)?;
         plots::mc(&out.plots_dir(), results, records)?;
+        Ok(())
+    }
+}
+
+/// `tcm budget`: Raofi Table 7, the mission ΔV budget ([`crate::budget`]). A design run: every
+/// Monte Carlo of every trajectory runs inside [`Study::design`] (each on rayon).
+pub struct Budget;
+
+impl Study for Budget {
+    type Scenario = TcmScenario;
+    type Design = BudgetResults;
+    type Record = ();
+    type Results = BudgetResults;
+
+    const INFO: StudyInfo = StudyInfo::design("tcm", "budget");
+
+    fn announce(&self, ctx: &Context<'_, TcmScenario>) -> String {
+        let b = &ctx.scenario.budget;
+        let n = b.trajectories.len().max(1);
+        let runs = 1 + usize::from(!b.retarget.is_off()) + usize::from(!b.delayed_tcm.is_empty());
+        format!(
+            "tcm budget: scenario {}, {n} {} x {runs} Monte Carlo runs",
+            ctx.scenario_name,
+            if n == 1 { "trajectory" } else { "trajectories" }
+        )
+    }
+
+    fn design(&self, ctx: &Context<'_, TcmScenario>) -> Result<BudgetResults, StudyError> {
+        let sc = ctx.scenario;
+        let list = budget::trajectories(sc, ctx.scenario_name)
+            .map_err(|e| StudyError::input("reading the budget's trajectories", e))?;
+        let cancelled = || ctx.check_cancel().is_err();
+        let mut columns = Vec::with_capacity(list.len());
+        for (name, t) in &list {
+            ctx.check_cancel()?;
+            let c = budget::column(name, t, &cancelled).map_err(|e| match e {
+                budget::BudgetError::Interrupted => StudyError::Interrupted,
+                e => StudyError::analysis("the budget", e),
+            })?;
+            columns.push(c);
+        }
+        Ok(budget::results(columns, sc.mc.dv_allocation_m_s))
+    }
+
+    fn results(&self, run: Run<'_, Self>, _: &[()]) -> Result<BudgetResults, StudyError> {
+        Ok(run.design.clone())
+    }
+
+    fn report(&self, _: &TcmScenario, results: &BudgetResults) -> String {
+        report::budget(results)
+    }
+
+    fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {
+        out.csv("budget.csv", &tables::budget_csv(done.results))?;
         Ok(())
     }
 }

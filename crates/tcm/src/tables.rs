@@ -5,6 +5,7 @@
 use marsnet_output::CsvTable;
 use marsnet_output::csv::Cell;
 
+use crate::budget::BudgetResults;
 use crate::design::TcmDesign;
 use crate::mc::record::SampleRecord;
 use crate::scenario::column_prefix;
@@ -90,6 +91,58 @@ pub fn samples_csv(names: &[String], records: &[SampleRecord]) -> CsvTable {
         }
         row.push(r.total_dv_m_s().into());
         row.push(r.injection_deficit_m_s.into());
+        t.push(row);
+    }
+    t
+}
+
+/// `budget.csv`: Table 7, one row per trajectory (dV in m/s; a missing line item is empty).
+pub fn budget_csv(r: &BudgetResults) -> CsvTable {
+    let mut t = CsvTable::new([
+        "trajectory",
+        "launch_utc",
+        "entry_utc",
+        "first_tcm_time",
+        "samples",
+        "seed",
+        "cbe_dv99_m_s",
+        "retarget",
+        "retarget_dv99_m_s",
+        "retarget_cost_m_s",
+        "delayed",
+        "delayed_dv99_m_s",
+        "delayed_cost_m_s",
+        "design_margin_m_s",
+        "total_dv99_m_s",
+        "allocation_m_s",
+        "margin_m_s",
+    ]);
+    for c in &r.trajectories {
+        let mut row: Vec<Cell> = vec![
+            Cell::Text(c.trajectory.clone()),
+            Cell::Text(c.launch_utc.clone()),
+            Cell::Text(c.entry_utc.clone()),
+            Cell::Text(c.first_tcm_time.clone()),
+            c.samples.into(),
+            Cell::Int(i64::try_from(c.seed).unwrap_or(i64::MAX)),
+            c.cbe_dv99_m_s.into(),
+        ];
+        for item in [&c.retarget, &c.delayed] {
+            match item {
+                Some(i) => row.extend([
+                    Cell::Text(i.what.clone()),
+                    i.variant_dv99_m_s.into(),
+                    i.cost_m_s.into(),
+                ]),
+                None => row.extend([Cell::Text(String::new()), f64::NAN.into(), f64::NAN.into()]),
+            }
+        }
+        row.extend([
+            c.design_margin_m_s.into(),
+            c.total_dv99_m_s.into(),
+            c.allocation_m_s.into(),
+            c.margin_m_s.into(),
+        ]);
         t.push(row);
     }
     t
