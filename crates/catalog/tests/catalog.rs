@@ -39,3 +39,33 @@ fn a_trade_runs_analyses_only() {
         .expect("a link scenario for tcm");
     assert!(e.contains("insight-2018"), "{e}");
 }
+
+/// Truth: the runs one by one. The points of a trade share the designs their varied keys do
+/// not touch (`marsnet_engine::SharedStore`): `tcm mc` points that differ in the launch
+/// vehicle's PCS reuse one nominal design, a point that moves TCM-1 designs anew, and every
+/// point's results equal a run on a runner of its own (nothing shared).
+#[test]
+fn trade_points_share_a_design_the_varied_key_leaves_alone_with_identical_results() {
+    use marsnet_scenario::Override;
+    let choice = ScenarioChoice::Default;
+    let sets =
+        |s: &[&str]| -> Vec<Override> { s.iter().map(|x| x.parse().expect("set")).collect() };
+    let points = [
+        sets(&["mc.samples=300", "injection.pcs=0.99"]),
+        sets(&["mc.samples=300", "injection.pcs=0.95"]),
+        sets(&["mc.samples=300", "tcm[TCM-1].time=\"L+15d\""]),
+    ];
+    let shared = point_runner("tcm mc", &choice).expect("runner");
+    let mut counts = Vec::new();
+    for p in &points {
+        let got = shared.run(p).expect("shared point");
+        let alone = point_runner("tcm mc", &choice)
+            .expect("runner")
+            .run(p)
+            .expect("point alone");
+        assert_eq!(got, alone, "{p:?}");
+        counts.push(shared.shared_counts());
+    }
+    println!("(designs computed, reused) after each point: {counts:?}");
+    assert_eq!(counts, [(1, 0), (1, 1), (2, 1)]);
+}

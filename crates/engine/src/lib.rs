@@ -48,6 +48,7 @@ mod record_check;
 mod records;
 mod request;
 mod run;
+mod shared;
 mod study;
 
 pub use compute::{Computed, compute, plan};
@@ -60,6 +61,7 @@ pub use record_check::{all_within, finite, within};
 pub use records::RECORDS_FILE;
 pub use request::{RunRequest, ScenarioChoice, Ui};
 pub use run::{Finished, run};
+pub use shared::SharedStore;
 pub use study::{Context, Done, Plan, Run, Study, StudyInfo, TrialKeys, plan_at_keys};
 
 /// The marsnet version written into every output (the workspace version).

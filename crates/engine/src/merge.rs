@@ -292,6 +292,7 @@ pub fn merge<S: Study>(
         shard: Shard::whole(),
         progress: !ui.quiet,
         cancel: None,
+        shared: None,
     };
     let err = study_error(&info);
     let design = study.design(&ctx).map_err(&err)?;

@@ -115,6 +115,7 @@ pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, E
         shard,
         progress: !ui.quiet,
         cancel: req.cancel.as_deref(),
+        shared: None,
     };
     ui.note(study.announce(&ctx));
     let started = Instant::now();

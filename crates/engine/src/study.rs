@@ -111,6 +111,9 @@ pub struct Context<'a, Sc> {
     /// When set and raised, the run stops after the trial or step in progress
     /// ([`StudyError::Interrupted`]); nothing is written.
     pub cancel: Option<&'a AtomicBool>,
+    /// What this run shares with others of the same caller (a trade's points): see
+    /// [`Context::shared_or_compute`].
+    pub shared: Option<&'a crate::SharedStore>,
 }
 
 impl<'a, Sc> Context<'a, Sc> {
@@ -122,6 +125,26 @@ impl<'a, Sc> Context<'a, Sc> {
             shard: Shard::whole(),
             progress: false,
             cancel: None,
+            shared: None,
+        }
+    }
+
+    /// `f()`, or the value another run of the same caller computed under `key()` (only with a
+    /// [`Self::shared`] store; the key must spell out everything `f` reads).
+    ///
+    /// # Errors
+    /// `f`'s error.
+    pub fn shared_or_compute<T, E>(
+        &self,
+        key: impl FnOnce() -> String,
+        f: impl FnOnce() -> Result<T, E>,
+    ) -> Result<std::sync::Arc<T>, E>
+    where
+        T: std::any::Any + Send + Sync,
+    {
+        match self.shared {
+            Some(store) => store.get_or_try_insert(&key(), f),
+            None => f().map(std::sync::Arc::new),
         }
     }
 

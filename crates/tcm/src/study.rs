@@ -98,6 +98,31 @@ impl Study for Design {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Mc;
 
+/// The Monte Carlo design of a scenario and the ephemeris it was computed on: what the points
+/// of a trade share when they differ only in keys the design does not read ([`design_key`]).
+struct SharedDesign {
+    eph: TabulatedEphemeris,
+    design: TcmDesign,
+}
+
+/// The part of `sc` that [`design::run_with`] (Monte Carlo scope) reads, as a key: everything
+/// but `[mc]`, `[gates]`, `[budget]`, the `[[retarget]]` cases and the launch vehicle's
+/// command-shutdown keys, which only the chain, the Monte Carlo and `tcm design` read.
+fn design_key(sc: &TcmScenario) -> String {
+    let mut k = sc.clone();
+    k.mc = Default::default();
+    k.gates = Default::default();
+    k.budget = Default::default();
+    k.retargets.clear();
+    let inj = crate::scenario::InjectionConfig::default();
+    k.injection.pcs = inj.pcs;
+    k.injection.capability_sigma_m_s = inj.capability_sigma_m_s;
+    k.injection.perigee_altitude_km = inj.perigee_altitude_km;
+    // Debug prints every field, f64s in their shortest round-trip form: equal keys, equal
+    // design inputs.
+    format!("tcm mc design {k:?}")
+}
+
 /// What every sample of `tcm mc` shares.
 #[derive(Debug)]
 pub struct McDesign {
@@ -131,10 +156,17 @@ impl Study for Mc {
 
     fn design(&self, ctx: &Context<'_, TcmScenario>) -> Result<McDesign, StudyError> {
         let sc = ctx.scenario;
-        let (eph, launch, arrival) = ephemeris(sc)?;
-        let mut d = design::run_with(sc, &eph, launch, arrival, Scope::MonteCarlo)
-            .map_err(|e| StudyError::analysis("designing the trajectory", e))?;
-        d.mc_retarget = crate::retarget::mc_case(sc, &eph, &d).map_err(|e| {
+        let shared = ctx.shared_or_compute(
+            || design_key(sc),
+            || -> Result<SharedDesign, StudyError> {
+                let (eph, launch, arrival) = ephemeris(sc)?;
+                let design = design::run_with(sc, &eph, launch, arrival, Scope::MonteCarlo)
+                    .map_err(|e| StudyError::analysis("designing the trajectory", e))?;
+                Ok(SharedDesign { eph, design })
+            },
+        )?;
+        let (eph, mut d) = (&shared.eph, shared.design.clone());
+        d.mc_retarget = crate::retarget::mc_case(sc, eph, &d).map_err(|e| {
             StudyError::analysis(
                 format!("retargeting the landing site at {}", sc.mc.retarget.tcm),
                 e,

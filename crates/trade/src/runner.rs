@@ -2,7 +2,7 @@
 //! overrides, its results as JSON. The command's study type is erased here, so the trade holds
 //! any analysis.
 
-use marsnet_engine::{Context, Study, StudyError, compute};
+use marsnet_engine::{Context, SharedStore, Study, StudyError, compute};
 use marsnet_scenario::{Override, Source, load};
 
 /// Runs one analysis command at any point of a trade.
@@ -19,18 +19,29 @@ pub trait PointRunner: Send + Sync {
     /// # Errors
     /// The scenario the overrides make ([`StudyError::Input`]) or the analysis.
     fn run(&self, overrides: &[Override]) -> Result<serde_json::Value, StudyError>;
+
+    /// (values computed, values reused) of the points' shared store so far (designs the
+    /// points share, [`SharedStore`]).
+    fn shared_counts(&self) -> (usize, usize);
 }
 
-/// The [`PointRunner`] of study `S` on the base scenario `source`.
+/// The [`PointRunner`] of study `S` on the base scenario `source`. Its points share one
+/// [`SharedStore`]: what a study keeps there (a design the varied keys do not touch) is
+/// computed once for the whole trade.
 pub struct Runner<S: Study> {
     study: S,
     source: Source,
+    shared: SharedStore,
 }
 
 impl<S: Study> Runner<S> {
     /// Runs `study` on `source`.
     pub fn new(study: S, source: Source) -> Self {
-        Self { study, source }
+        Self {
+            study,
+            source,
+            shared: SharedStore::new(),
+        }
     }
 }
 
@@ -43,10 +54,18 @@ impl<S: Study + Send> PointRunner for Runner<S> {
         S::INFO.trials.map(|k| (k.count_key, k.seed_key))
     }
 
+    fn shared_counts(&self) -> (usize, usize) {
+        self.shared.counts()
+    }
+
     fn run(&self, overrides: &[Override]) -> Result<serde_json::Value, StudyError> {
         let loaded = load::<S::Scenario>(&self.source, overrides)
             .map_err(|e| StudyError::input("the point's scenario", e))?;
-        let c = compute(&self.study, &Context::quiet(&loaded.scenario))?;
+        let ctx = Context {
+            shared: Some(&self.shared),
+            ..Context::quiet(&loaded.scenario)
+        };
+        let c = compute(&self.study, &ctx)?;
         serde_json::to_value(&c.results)
             .map_err(|e| StudyError::analysis("the point's results as JSON", e))
     }

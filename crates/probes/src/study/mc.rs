@@ -47,15 +47,30 @@ impl McDesign {
     /// The models cannot be built (an input error, [`StudyError::Input`]), or the design, the
     /// set-up or the nominal flight fails.
     pub fn new(sc: &TargetScenario) -> Result<Self, StudyError> {
+        Self::from_network(sc, Self::network(sc)?)
+    }
+
+    /// The designed network of `sc` (it reads everything but `[mc]`: [`network_key`]).
+    ///
+    /// # Errors
+    /// The models cannot be built, or the design fails.
+    pub fn network(sc: &TargetScenario) -> Result<DesignResult, StudyError> {
+        let models = sc
+            .models()
+            .map_err(|e| StudyError::input("building the models", e))?;
+        let d = Delivery::new(&models).with_tolerances(sc.design.tolerances(&models.tolerances));
+        design::run(&d, &sc.design).map_err(|e| StudyError::analysis("designing the network", e))
+    }
+
+    /// Set up the trials of `sc` on its designed `network` and fly the nominal network.
+    ///
+    /// # Errors
+    /// As [`McDesign::new`].
+    pub fn from_network(sc: &TargetScenario, network: DesignResult) -> Result<Self, StudyError> {
         let models = sc
             .models()
             .map_err(|e| StudyError::input("building the models", e))?;
         let analysis = |what: &'static str| move |e: TargetError| StudyError::analysis(what, e);
-        let network = {
-            let d =
-                Delivery::new(&models).with_tolerances(sc.design.tolerances(&models.tolerances));
-            design::run(&d, &sc.design).map_err(analysis("designing the network"))?
-        };
         let setup =
             McSetup::new(models, &network, &sc.mc).map_err(analysis("setting up the trials"))?;
         let probes: Vec<String> = setup.probes.iter().map(|p| p.name.clone()).collect();
@@ -95,6 +110,14 @@ impl McDesign {
     }
 }
 
+/// The part of `sc` the network design reads, as a key: everything but `[mc]` (Debug prints
+/// every field, f64s in their shortest round-trip form).
+fn network_key(sc: &TargetScenario) -> String {
+    let mut k = sc.clone();
+    k.mc = Default::default();
+    format!("target mc network {k:?}")
+}
+
 impl Study for Mc {
     type Scenario = TargetScenario;
     type Design = McDesign;
@@ -127,7 +150,9 @@ impl Study for Mc {
                 },
             ));
         }
-        let mut d = McDesign::new(sc)?;
+        // A trade's points that differ only in [mc] keys share the network design.
+        let network = ctx.shared_or_compute(|| network_key(sc), || McDesign::network(sc))?;
+        let mut d = McDesign::from_network(sc, (*network).clone())?;
         if n > 0 {
             d.decomposition = Some(decompose::run(
                 &d.setup,
