@@ -362,3 +362,71 @@ fn trade_study_phoenix_open_tcm1_delay_reproduces_the_fig8_trend() {
     assert!(within[0] > within[5], "{within:?}");
     assert!(s < 60.0, "{s} s");
 }
+
+/// Every shipped study file (`configs/studies/*.toml`) runs as its header says — a `[trade]`
+/// table with `marsnet trade --config`, a `[budget]` with `tcm budget --config`, a scenario with
+/// `tcm mc --config` — within a minute, and a trade draws a figure per metric. The Figs. 10–11
+/// longitude studies also keep the paper's Open statement that retargeting west grows faster
+/// than east (Raofi, "ΔV Cost to Retarget Landing Site After Launch").
+#[test]
+fn every_shipped_study_file_runs_within_a_minute_with_its_figures() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/studies");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("configs/studies")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 9, "{files:?}");
+    for f in &files {
+        let text = std::fs::read_to_string(f).expect("study file");
+        let stem = f.file_stem().expect("stem").to_string_lossy().to_string();
+        let path = f.to_string_lossy().to_string();
+        let args: Vec<&str> = if text.contains("\n[trade]") {
+            vec!["-q", "trade", "--config", &path, "--out", &stem]
+        } else if text.contains("\n[budget]") {
+            vec!["-q", "tcm", "budget", "--config", &path, "--out", &stem]
+        } else {
+            vec!["-q", "tcm", "mc", "--config", &path, "--out", &stem]
+        };
+        let t = std::time::Instant::now();
+        marsnet_ok(&args, tmp.path());
+        let s = t.elapsed().as_secs_f64();
+        println!("{stem}: {s:.2} s");
+        assert!(s < 60.0, "{stem}: {s} s");
+        let out = tmp.path().join(&stem);
+        if text.contains("\n[trade]") {
+            let r = &summary(&out)["results"];
+            for m in r["metrics"].as_array().expect("metrics") {
+                let slug: String = m
+                    .as_str()
+                    .expect("metric")
+                    .chars()
+                    .map(|c| {
+                        if c.is_ascii_alphanumeric() {
+                            c.to_ascii_lowercase()
+                        } else {
+                            '_'
+                        }
+                    })
+                    .collect();
+                let png = out.join(format!("plots/trade_{}.png", slug.trim_matches('_')));
+                assert!(png.is_file(), "{}", png.display());
+            }
+        }
+        if stem.ends_with("open-retarget-longitude") {
+            let points = &summary(&out)["results"]["points"];
+            let p99 = |i: usize| {
+                points[i]["metrics"]["total_dv_m_s.p99"]
+                    .as_f64()
+                    .expect("p99")
+            };
+            let (west, centre, east) = (p99(0), p99(6), p99(12));
+            println!(
+                "Open, retarget at TCM-1: -93 deg {west:.2}, 0 {centre:.2}, +93 deg {east:.2} m/s"
+            );
+            assert!(west > east && east > centre, "{west} {centre} {east}");
+        }
+    }
+}
