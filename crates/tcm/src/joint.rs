@@ -96,14 +96,13 @@
 //! K is [`JointError::Singular`] when σ_min/σ_max of the equilibrated matrix is below
 //! 1e-12.
 
+use crate::equilibrate::{InverseError, equilibrated_inverse};
 use nalgebra::{Matrix3, Vector3};
 
 /// Target certified relative duality gap (U − L)/U at which the iteration stops.
 const GAP_TOL: f64 = 1e-12;
 /// Iteration cap for the interior (Newton/IRLS) phase.
 const MAX_ITERATIONS: usize = 60;
-/// Reciprocal condition number (σ_min/σ_max of the equilibrated K) below which K is singular.
-const RCOND_MIN: f64 = 1e-12;
 /// Armijo sufficient-decrease constant.
 const ARMIJO_C1: f64 = 1e-4;
 /// Newton decrement λ² (relative to g) below which g cannot resolve the Newton decrease
@@ -121,6 +120,15 @@ pub enum JointError {
     /// An input (K, m1, o2) or an intermediate result is not finite.
     #[error("non-finite input or intermediate result in the joint TCM-1/TCM-2 optimisation")]
     NonFinite,
+}
+
+impl From<InverseError> for JointError {
+    fn from(e: InverseError) -> Self {
+        match e {
+            InverseError::Singular => Self::Singular,
+            InverseError::NonFinite => Self::NonFinite,
+        }
+    }
 }
 
 /// The optimal TCM-1/TCM-2 split for one sample.
@@ -174,50 +182,6 @@ struct Detail {
     /// Certified relative duality gap of the returned value (normalised units).
     rel_gap: f64,
     kind: Kind,
-}
-
-/// The power of two nearest to 1/x (x > 0 finite), as an exact scale factor.
-fn pow2_recip(x: f64) -> f64 {
-    // x is finite and > 0 here; the clamp keeps the factor finite for extreme scales.
-    let e = x.log2().round().clamp(-1000.0, 1000.0);
-    (-e).exp2()
-}
-
-/// Power-of-two scale factors ≈ 1/m of three rows or columns from their largest magnitudes
-/// `m`; a zero row or column is singular.
-fn pow2_scales(amax: [f64; 3]) -> Result<Vector3<f64>, JointError> {
-    if amax.contains(&0.0) {
-        return Err(JointError::Singular);
-    }
-    Ok(Vector3::from(amax.map(pow2_recip)))
-}
-
-/// Inverse of K via row-then-column power-of-two equilibration, with a scale-free
-/// singularity test.
-fn equilibrated_inverse(k: &Matrix3<f64>) -> Result<Matrix3<f64>, JointError> {
-    if k.iter().any(|x| !x.is_finite()) {
-        return Err(JointError::NonFinite);
-    }
-    let r = pow2_scales([0, 1, 2].map(|i| k.row(i).amax()))?;
-    let rk = Matrix3::from_diagonal(&r) * k;
-    let c = pow2_scales([0, 1, 2].map(|j| rk.column(j).amax()))?;
-    let a = rk * Matrix3::from_diagonal(&c);
-    if a.iter().any(|x| !x.is_finite()) {
-        return Err(JointError::Singular); // an extreme (sub-normal) scale
-    }
-    let sv = a.singular_values();
-    let (smax, smin) = (sv.max(), sv.min());
-    if smax.is_nan() || smin.is_nan() || smax <= 0.0 || smin <= RCOND_MIN * smax {
-        return Err(JointError::Singular);
-    }
-    let a_inv = a.lu().try_inverse().ok_or(JointError::Singular)?;
-    // K = R⁻¹ A C⁻¹  ⇒  K⁻¹ = C A⁻¹ R.
-    let k_inv = Matrix3::from_diagonal(&c) * a_inv * Matrix3::from_diagonal(&r);
-    if k_inv.iter().all(|x| x.is_finite()) {
-        Ok(k_inv)
-    } else {
-        Err(JointError::NonFinite)
-    }
 }
 
 /// Minimiser t > 0 of φ(t) = t + √(1 − 2βt + a t²), g (normalised) along a descent ray out
@@ -500,43 +464,10 @@ impl JointOptimizer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Quaternion, UnitQuaternion};
 
-    /// xorshift64* — a tiny deterministic generator (no new dependencies).
-    struct Rng(u64);
+    use crate::test_rng::Rng;
 
     impl Rng {
-        fn next_u64(&mut self) -> u64 {
-            let mut x = self.0;
-            x ^= x >> 12;
-            x ^= x << 25;
-            x ^= x >> 27;
-            self.0 = x;
-            x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-        }
-        /// Uniform in (0, 1].
-        fn uniform(&mut self) -> f64 {
-            ((self.next_u64() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
-        }
-        fn range(&mut self, a: f64, b: f64) -> f64 {
-            a + (b - a) * self.uniform()
-        }
-        fn gauss(&mut self) -> f64 {
-            let (u1, u2) = (self.uniform(), self.uniform());
-            (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-        }
-        fn gauss3(&mut self) -> Vector3<f64> {
-            Vector3::new(self.gauss(), self.gauss(), self.gauss())
-        }
-        fn gauss33(&mut self) -> Matrix3<f64> {
-            Matrix3::from_columns(&[self.gauss3(), self.gauss3(), self.gauss3()])
-        }
-        fn rotation(&mut self) -> Matrix3<f64> {
-            let q = Quaternion::new(self.gauss(), self.gauss(), self.gauss(), self.gauss());
-            UnitQuaternion::from_quaternion(q)
-                .to_rotation_matrix()
-                .into_inner()
-        }
         /// A well-conditioned core: Q1 diag(σ) Q2, σ ∈ [10^-0.75, 10^0.75] (cond ≤ ~30), or a
         /// Gaussian matrix with condition ≤ 1e3.
         fn core(&mut self) -> Matrix3<f64> {

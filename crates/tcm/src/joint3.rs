@@ -97,14 +97,13 @@
 //! at the TCM with the largest c (TCM-1 if all c ≤ 1). With K_k = κ_k K, m1 = o3 = 0 and a bias
 //! r > 0 the optimum is (r/|Kᵀc|)(1/max(κ1, κ2) + 1/κ3).
 
+use crate::equilibrate::{InverseError, equilibrated_inverse};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// Target certified relative duality gap (U − L)/U.
 const GAP_TOL: f64 = 1e-9;
 /// Gap accepted when the path-following stops early (μ floor or iteration cap).
 const REQUIRED_GAP: f64 = 1e-6;
-/// Reciprocal condition number (σ_min/σ_max of the equilibrated K) below which K is singular.
-const RCOND_MIN: f64 = 1e-12;
 /// Initial barrier parameter (normalised units, f(start) = 1).
 const MU0: f64 = 0.1;
 /// Barrier parameter reduction factor per centring.
@@ -148,6 +147,15 @@ pub enum Joint3Error {
     },
 }
 
+impl From<InverseError> for Joint3Error {
+    fn from(e: InverseError) -> Self {
+        match e {
+            InverseError::Singular => Self::Singular,
+            InverseError::NonFinite => Self::NonFinite,
+        }
+    }
+}
+
 /// The optimal TCM-1/TCM-2/TCM-3 plan designed at TCM-1.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Joint3Solution {
@@ -184,48 +192,6 @@ pub struct Joint2Solution {
     pub lower_bound_m_s: f64,
     /// Newton steps used.
     pub iterations: usize,
-}
-
-/// The power of two nearest to 1/x (x > 0 finite), as an exact scale factor.
-fn pow2_recip(x: f64) -> f64 {
-    let e = x.log2().round().clamp(-1000.0, 1000.0);
-    (-e).exp2()
-}
-
-/// Power-of-two scale factors ≈ 1/m of three rows or columns from their largest magnitudes.
-fn pow2_scales(amax: [f64; 3]) -> Result<Vector3<f64>, Joint3Error> {
-    if amax.contains(&0.0) {
-        return Err(Joint3Error::Singular);
-    }
-    Ok(Vector3::from(amax.map(pow2_recip)))
-}
-
-/// Inverse of K via row-then-column power-of-two equilibration, with a scale-free
-/// singularity test (as in `joint.rs`).
-fn equilibrated_inverse(k: &Matrix3<f64>) -> Result<Matrix3<f64>, Joint3Error> {
-    if k.iter().any(|x| !x.is_finite()) {
-        return Err(Joint3Error::NonFinite);
-    }
-    let r = pow2_scales([0, 1, 2].map(|i| k.row(i).amax()))?;
-    let rk = Matrix3::from_diagonal(&r) * k;
-    let c = pow2_scales([0, 1, 2].map(|j| rk.column(j).amax()))?;
-    let a = rk * Matrix3::from_diagonal(&c);
-    if a.iter().any(|x| !x.is_finite()) {
-        return Err(Joint3Error::Singular);
-    }
-    let sv = a.singular_values();
-    let (smax, smin) = (sv.max(), sv.min());
-    if smax.is_nan() || smin.is_nan() || smax <= 0.0 || smin <= RCOND_MIN * smax {
-        return Err(Joint3Error::Singular);
-    }
-    let a_inv = a.lu().try_inverse().ok_or(Joint3Error::Singular)?;
-    // K = R⁻¹ A C⁻¹  ⇒  K⁻¹ = C A⁻¹ R.
-    let k_inv = Matrix3::from_diagonal(&c) * a_inv * Matrix3::from_diagonal(&r);
-    if k_inv.iter().all(|x| x.is_finite()) {
-        Ok(k_inv)
-    } else {
-        Err(Joint3Error::NonFinite)
-    }
 }
 
 fn finite<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> bool {
@@ -788,45 +754,12 @@ impl Joint3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Quaternion, UnitQuaternion};
 
-    /// xorshift64* — a tiny deterministic generator (no new dependencies).
-    struct Rng(u64);
+    use crate::test_rng::Rng;
 
     impl Rng {
-        fn next_u64(&mut self) -> u64 {
-            let mut x = self.0;
-            x ^= x >> 12;
-            x ^= x << 25;
-            x ^= x >> 27;
-            self.0 = x;
-            x.wrapping_mul(0x2545_F491_4F6C_DD1D)
-        }
-        /// Uniform in (0, 1].
-        fn uniform(&mut self) -> f64 {
-            ((self.next_u64() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
-        }
-        fn range(&mut self, a: f64, b: f64) -> f64 {
-            a + (b - a) * self.uniform()
-        }
-        fn gauss(&mut self) -> f64 {
-            let (u1, u2) = (self.uniform(), self.uniform());
-            (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-        }
-        fn gauss3(&mut self) -> Vector3<f64> {
-            Vector3::new(self.gauss(), self.gauss(), self.gauss())
-        }
-        fn gauss33(&mut self) -> Matrix3<f64> {
-            Matrix3::from_columns(&[self.gauss3(), self.gauss3(), self.gauss3()])
-        }
-        fn rotation(&mut self) -> Matrix3<f64> {
-            let q = Quaternion::new(self.gauss(), self.gauss(), self.gauss(), self.gauss());
-            UnitQuaternion::from_quaternion(q)
-                .to_rotation_matrix()
-                .into_inner()
-        }
         /// Well-conditioned core Q1 diag(σ) Q2, σ ∈ [10^-0.75, 10^0.75].
-        fn core(&mut self) -> Matrix3<f64> {
+        fn conditioned_core(&mut self) -> Matrix3<f64> {
             let s = Vector3::new(
                 10f64.powf(self.range(-0.75, 0.75)),
                 10f64.powf(self.range(-0.75, 0.75)),
@@ -835,7 +768,7 @@ mod tests {
             self.rotation() * Matrix3::from_diagonal(&s) * self.rotation()
         }
         /// Target-space row scaling: ≈1, or like B ~1e8 m and time ~1e4 s per m/s.
-        fn row_scale(&mut self, bad: bool) -> Matrix3<f64> {
+        fn target_row_scale(&mut self, bad: bool) -> Matrix3<f64> {
             if bad {
                 Matrix3::from_diagonal(&Vector3::new(
                     1e8 * 10f64.powf(self.range(-0.5, 0.5)),
@@ -850,8 +783,8 @@ mod tests {
         /// 0 independent, 1 TCM-2 weak (ΔV2 = 0), 2 TCM-1 weak (ΔV1 = 0), 3 TCM-3 weak
         /// (ΔV3 = 0 unless the bias needs it), 4 perturbed copies of one K.
         fn triple(&mut self, bad: bool, mode: usize) -> [Matrix3<f64>; 3] {
-            let s = self.row_scale(bad);
-            let mut k = [0; 3].map(|_| self.core() * 10f64.powf(self.range(-0.7, 0.7)));
+            let s = self.target_row_scale(bad);
+            let mut k = [0; 3].map(|_| self.conditioned_core() * 10f64.powf(self.range(-0.7, 0.7)));
             let near = |rng: &mut Self, m: &Matrix3<f64>, c: f64| {
                 let e = rng.range(0.0, 0.2);
                 m * (Matrix3::identity() + rng.gauss33() * e) * c
@@ -1241,7 +1174,7 @@ mod tests {
     #[test]
     fn analytic_scalar_multiples_of_one_k() {
         let mut rng = Rng(7);
-        let k = Matrix3::from_diagonal(&Vector3::new(2.3e8, 0.7e8, 4.1e3)) * rng.core();
+        let k = Matrix3::from_diagonal(&Vector3::new(2.3e8, 0.7e8, 4.1e3)) * rng.conditioned_core();
         let m1 = Vector3::new(3.0e6, -1.2e6, 40.0);
         let o3 = Vector3::new(1.0e5, 2.0e5, -3.0);
         let d = k.lu().solve(&(o3 - m1)).expect("K").norm();
@@ -1413,8 +1346,8 @@ mod tests {
         // Approach-like: the B-plane authority per m/s shrinks from TCM-1 to TCM-3; 500 km bias.
         let mut work = Vec::new();
         for _ in 0..10 {
-            let s = rng.row_scale(true);
-            let k1 = s * rng.core();
+            let s = rng.target_row_scale(true);
+            let k1 = s * rng.conditioned_core();
             let k2 = k1 * (Matrix3::identity() + rng.gauss33() * 0.1) * 0.5;
             let k3 = k1 * (Matrix3::identity() + rng.gauss33() * 0.1) * 0.1;
             let th = rng.range(0.0, std::f64::consts::TAU);

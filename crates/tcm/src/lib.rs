@@ -7,6 +7,7 @@
 //! * [`nominal`] — n-body propagation with STMs, B-plane targets, differential correction.
 //! * [`design`] — nominal, K matrices, bias and its removal, aimpoint contour, FOM.
 //! * [`gates`] — the Gates maneuver-execution-error model (Table 2).
+//! * [`equilibrate`] — the inverse of a badly scaled K for the joint optimizers.
 //! * [`joint`] — TCM-1/TCM-2 joint ΔV optimization.
 //! * [`joint3`] — TCM-1/2/3 joint ΔV optimization with a radially biased TCM-2 aimpoint.
 //! * [`covariance`] — user 6 × 6 injection and OD covariances (RTN or EME2000).
@@ -23,7 +24,7 @@
 //! * [`study`] — `tcm design` and `tcm mc` on the engine ([`marsnet_engine::Study`]).
 //!
 //! Module layering (each imports only modules before it; none imports one that imports it
-//! back): covariance, gates, joint, joint3 → scenario → edl → nominal → design → retarget, shutdown → chain → lincov → mc → budget →
+//! back): covariance, gates, equilibrate → joint, joint3 → scenario → edl → nominal → design → retarget, shutdown → chain → lincov → mc → budget →
 //! selection → summary → report, tables, plots, foxglove_log → study.
 
 pub mod budget;
@@ -31,6 +32,7 @@ pub mod chain;
 pub mod covariance;
 pub mod design;
 pub mod edl;
+pub mod equilibrate;
 pub mod foxglove_log;
 pub mod gates;
 pub mod joint;
@@ -47,3 +49,5 @@ pub mod shutdown;
 pub mod study;
 pub mod summary;
 pub mod tables;
+#[cfg(test)]
+mod test_rng;

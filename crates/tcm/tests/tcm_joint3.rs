@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{mc_design, quiet, scenario};
+use common::{injection_miss, mc_design, quiet, scenario};
 use marsnet_tcm::chain::Chain;
 use marsnet_tcm::mc;
 use nalgebra::Vector3;
@@ -32,16 +32,7 @@ fn joint3_plan_never_costs_more_than_the_tcm12_plan_and_keeps_the_bias_phoenix_c
         .expect("TCM-3 B-plane partials invertible");
     let (mut worst, mut saved, mut tight) = (0.0_f64, 0.0, 0usize);
     for i in 0..2000u64 {
-        let mut s = marsnet_stats::TrialStream::new(5, i);
-        let z = [
-            s.standard_normal(),
-            s.standard_normal(),
-            s.standard_normal(),
-            0.0,
-            0.0,
-            0.0,
-        ];
-        let miss = chain.m * chain.injection(z);
+        let miss = injection_miss(&chain, 5, i);
         let p12 = j12.solve(&miss, &o2).expect("joint12");
         let p3 = j3.solve_at_tcm1(&miss, &Vector3::zeros()).expect("joint3");
         // The TCM-1/2 plan as a TCM-1/2/3 plan: TCM-3 then removes the bias (o2 → 0).

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{linear_open, mc_design, on_threads, quiet, scenario};
+use common::{injection_miss, linear_open, mc_design, on_threads, quiet, scenario};
 use marsnet_scenario::{Source, load};
 use marsnet_stats::Shard;
 use marsnet_tcm::chain::Chain;
@@ -119,16 +119,7 @@ fn property_joint_tcm12_never_worse_than_full_correction_at_tcm1_on_phoenix_miss
     let mut worst: f64 = 0.0;
     let mut saved = 0.0;
     for i in 0..5000u64 {
-        let mut s = marsnet_stats::TrialStream::new(99, i);
-        let z = [
-            s.standard_normal(),
-            s.standard_normal(),
-            s.standard_normal(),
-            0.0,
-            0.0,
-            0.0,
-        ];
-        let miss = chain.m * chain.injection(z);
+        let miss = injection_miss(&chain, 99, i);
         let full = (k1_inv * (miss - o2)).norm();
         let sol = joint.solve(&miss, &o2).expect("solves");
         worst = worst.max(sol.total_m_s / full);

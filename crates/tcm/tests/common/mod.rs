@@ -47,3 +47,22 @@ pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
         .expect("pool")
         .install(f)
 }
+
+/// The target-space miss seen at TCM-1 of injection sample `i` of stream seed `seed` (the bias
+/// included, no OD error): the injection draws of the chain's own first three normals.
+pub fn injection_miss(
+    chain: &marsnet_tcm::chain::Chain,
+    seed: u64,
+    i: u64,
+) -> nalgebra::Vector3<f64> {
+    let mut s = marsnet_stats::TrialStream::new(seed, i);
+    let z = [
+        s.standard_normal(),
+        s.standard_normal(),
+        s.standard_normal(),
+        0.0,
+        0.0,
+        0.0,
+    ];
+    chain.m * chain.injection(z)
+}
