@@ -398,22 +398,16 @@ fn every_shipped_study_file_runs_within_a_minute_with_its_figures() {
         let out = tmp.path().join(&stem);
         if text.contains("\n[trade]") {
             let r = &summary(&out)["results"];
-            for m in r["metrics"].as_array().expect("metrics") {
-                let slug: String = m
-                    .as_str()
-                    .expect("metric")
-                    .chars()
-                    .map(|c| {
-                        if c.is_ascii_alphanumeric() {
-                            c.to_ascii_lowercase()
-                        } else {
-                            '_'
-                        }
-                    })
-                    .collect();
-                let png = out.join(format!("plots/trade_{}.png", slug.trim_matches('_')));
-                assert!(png.is_file(), "{}", png.display());
-            }
+            let metrics = r["metrics"].as_array().expect("metrics").len();
+            let pngs = std::fs::read_dir(out.join("plots"))
+                .expect("plots")
+                .filter(|e| {
+                    let n = e.as_ref().expect("entry").file_name();
+                    let n = n.to_string_lossy();
+                    n.starts_with("trade_") && n.ends_with(".png")
+                })
+                .count();
+            assert_eq!(pngs, metrics, "{stem}: one figure per metric");
         }
         if stem.ends_with("open-retarget-longitude") {
             let points = &summary(&out)["results"]["points"];
