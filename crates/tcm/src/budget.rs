@@ -45,6 +45,14 @@ pub enum BudgetError {
         #[source]
         source: marsnet_scenario::ScenarioError,
     },
+    /// The budget's items could not be written as overrides of a trajectory (a bug).
+    #[error("trajectory `{name}`: the budget's items as --set overrides: {cause}")]
+    Items {
+        /// The trajectory.
+        name: String,
+        /// Why.
+        cause: String,
+    },
     /// A trajectory's ephemeris could not be set up.
     #[error("trajectory `{name}`: the ephemeris")]
     Ephemeris {
@@ -160,7 +168,10 @@ pub fn trajectories(
                 trajectories: Vec::new(),
                 ..sc.budget.clone()
             };
-            let set = budget_overrides(&items);
+            let set = budget_overrides(&items).map_err(|cause| BudgetError::Items {
+                name: t.clone(),
+                cause,
+            })?;
             let loaded = load::<TcmScenario>(&source, &set).map_err(err)?;
             Ok((t.clone(), loaded.scenario))
         })
@@ -168,7 +179,7 @@ pub fn trajectories(
 }
 
 /// `--set` overrides that give a trajectory the budget items `b`.
-fn budget_overrides(b: &BudgetConfig) -> Vec<Override> {
+fn budget_overrides(b: &BudgetConfig) -> Result<Vec<Override>, String> {
     let r = &b.retarget;
     let mut retarget = format!(
         "budget.retarget={{tcm=\"{}\", delta_lat_deg={:?}, delta_lon_deg={:?}",
@@ -188,7 +199,7 @@ fn budget_overrides(b: &BudgetConfig) -> Vec<Override> {
         format!("budget.design_margin_m_s={:?}", b.design_margin_m_s),
     ]
     .iter()
-    .filter_map(|s| s.parse().ok())
+    .map(|s| s.parse::<Override>().map_err(|e| format!("`{s}`: {e}")))
     .collect()
 }
 
