@@ -171,7 +171,12 @@ fn cli_tcm_budget_reproduces_the_table7_line_items_of_the_paper() {
         &tmp.path().join("b"),
         "tcm budget",
         study,
-        &["budget.csv", "run.mcap"],
+        &[
+            "budget.csv",
+            "run.mcap",
+            "plots/budget.svg",
+            "plots/budget.png",
+        ],
     );
     let r = &s["results"];
     let cols = r["trajectories"].as_array().expect("columns");

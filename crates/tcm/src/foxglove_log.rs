@@ -4,7 +4,7 @@
 //!   10⁶ km): the Sun, the nominal transfer, the Earth's and Mars's paths over the flight, the
 //!   Earth at launch and Mars at arrival (enlarged), and one marker per TCM (name and epoch in
 //!   its metadata).
-//! * `/log` (`foxglove.Log`): the run's summary lines.
+//! * `/log` (`foxglove.Log`): the run's summary lines (`tcm budget`: its Table 7).
 
 use foxglove::messages::SceneUpdate;
 use marsnet_dynamics::ephemeris::{Body, Ephemeris, EphemerisError};
@@ -138,6 +138,17 @@ pub fn write_design(
     lines: &[String],
 ) -> Result<(), LogError> {
     log.write("/tcm/scene", 0, &scene(d, eph)?)?;
+    for line in lines {
+        log.write("/log", 0, &log_message(0, true, line.clone()))?;
+    }
+    Ok(())
+}
+
+/// `tcm budget`: the report's lines (Table 7) on `/log`.
+///
+/// # Errors
+/// A message that cannot be written.
+pub fn write_budget(log: &mut McapLog, lines: &[String]) -> Result<(), LogError> {
     for line in lines {
         log.write("/log", 0, &log_message(0, true, line.clone()))?;
     }

@@ -1,6 +1,6 @@
 //! The Raofi figures of each `tcm` run, drawn with `marsnet_output::plot` into `plots/` of the
 //! output folder (SVG and PNG): Fig. 7 of `tcm design`, the ΔV histograms and B-plane
-//! scatters of `tcm mc`.
+//! scatters of `tcm mc`, and the Table 7 budget of `tcm budget`.
 
 use std::path::Path;
 
@@ -10,6 +10,7 @@ use marsnet_output::plot::{
 };
 use nalgebra::Matrix2;
 
+use crate::budget::BudgetResults;
 use crate::design::TcmDesign;
 use crate::mc::record::SampleRecord;
 use crate::mc::results::{Delivery, McResults};
@@ -222,4 +223,75 @@ pub fn mc(dir: &Path, r: &McResults, records: &[SampleRecord]) -> Result<(), Plo
         dir,
         "dv_total",
     )
+}
+
+/// `tcm budget`'s figure (Table 7): per trajectory the ΔV99 of `tcm mc` (circles) and the
+/// total with the line items (stars), against the allocation (dashed).
+///
+/// # Errors
+/// A figure that cannot be written.
+pub fn budget(dir: &Path, r: &BudgetResults) -> Result<(), PlotError> {
+    let at = |f: &dyn Fn(&crate::budget::Column) -> f64| -> Vec<(f64, f64)> {
+        r.trajectories
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (i as f64, f(c)))
+            .collect()
+    };
+    let series = vec![
+        Series::markers(
+            "mission total dV99 (tcm mc)",
+            at(&|c| c.cbe_dv99_m_s),
+            Rgb::palette(0),
+            Marker::Circle,
+        ),
+        Series::markers(
+            "total dV99 with the line items",
+            at(&|c| c.total_dv99_m_s),
+            Rgb::palette(1),
+            Marker::Star,
+        ),
+    ];
+    let hi = r
+        .trajectories
+        .iter()
+        .map(|c| c.total_dv99_m_s)
+        .fold(r.allocation_m_s, f64::max);
+    let lo = r
+        .trajectories
+        .iter()
+        .map(|c| c.cbe_dv99_m_s)
+        .fold(hi, f64::min);
+    let n = r.trajectories.len() as f64;
+    render(
+        &Chart {
+            title: "TCM total dV budget  [Raofi Table 7]".into(),
+            x_label: "trajectory".into(),
+            y_label: "dV at 99 % probability, m/s".into(),
+            series,
+            ref_lines: vec![RefLine::horizontal(
+                r.allocation_m_s,
+                format!("allocation {:.0} m/s", r.allocation_m_s),
+                Rgb(200, 60, 40),
+            )],
+            x_range: Some((-0.5, n - 0.5)),
+            y_range: Some(((lo - 3.0).max(0.0), hi + 2.0)),
+            x_tick_labels: r
+                .trajectories
+                .iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    // A file trajectory is labelled by its stem (paths are long).
+                    let name = Path::new(&c.trajectory)
+                        .file_stem()
+                        .map_or_else(|| c.trajectory.clone(), |s| s.to_string_lossy().into());
+                    (i as f64, name)
+                })
+                .collect(),
+            ..Chart::default()
+        },
+        dir,
+        "budget",
+    )
+    .map(|_| ())
 }

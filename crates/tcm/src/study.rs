@@ -282,6 +282,12 @@ impl Study for Budget {
 
     fn write(&self, done: Done<'_, Self>, out: &mut Outputs<'_>) -> Result<(), StudyError> {
         out.csv("budget.csv", &tables::budget_csv(done.results))?;
+        let lines: Vec<String> = report::budget(done.results)
+            .lines()
+            .map(str::to_string)
+            .collect();
+        foxglove_log::write_budget(out.mcap(), &lines).map_err(StudyError::output)?;
+        plots::budget(&out.plots_dir(), done.results)?;
         Ok(())
     }
 }
