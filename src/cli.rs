@@ -56,9 +56,16 @@ pub enum Command {
         /// Output directory of the merged run.
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
-        /// Replace a non-empty --out that marsnet wrote (never another folder, never a shard).
+        /// Replace a non-empty --out that marsnet wrote (never another folder, never a shard);
+        /// files you put inside that folder go with it.
         #[arg(long)]
         force: bool,
+        /// Which records to compute again and compare bit for bit: `all` (default; any edited
+        /// record is found, at the cost of the run's trials once more) or `sample=M`, M random
+        /// records per shard (one edited record among a shard's n is found with probability
+        /// M/n).
+        #[arg(long, value_name = "all|sample=M", default_value = "all", value_parser = parse_verify)]
+        verify: marsnet_engine::Verify,
     },
     /// List the embedded scenarios, or print one as TOML.
     Scenarios {
@@ -244,9 +251,15 @@ pub struct TradeArgs {
     /// Output directory (default: marsnet-out/trade).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Replace a non-empty --out that marsnet wrote.
+    /// Replace a non-empty --out that marsnet wrote (it holds .marsnet-output); files you put
+    /// inside that folder go with it.
     #[arg(long)]
     pub force: bool,
+}
+
+fn parse_verify(s: &str) -> Result<marsnet_engine::Verify, String> {
+    s.parse()
+        .map_err(|e: marsnet_engine::EngineError| e.to_string())
 }
 
 fn parse_vary(s: &str) -> Result<marsnet_trade::Vary, String> {
@@ -275,7 +288,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Replace a non-empty --out that marsnet wrote (it holds .marsnet-output); other folders
-    /// are never replaced.
+    /// are never replaced. Files you put inside a marsnet output folder go with it.
     #[arg(long)]
     pub force: bool,
 }
@@ -285,10 +298,29 @@ pub struct RunArgs {
 pub const MAX_THREADS: usize = 1024;
 
 fn parse_threads(s: &str) -> Result<usize, String> {
-    match s.parse::<usize>() {
+    match s.trim().parse::<usize>() {
         Ok(n) if (1..=MAX_THREADS).contains(&n) => Ok(n),
         _ => Err(format!("must be a whole number in 1..={MAX_THREADS}")),
     }
+}
+
+/// The thread count `RAYON_NUM_THREADS` asks for when `--threads` is not given, held to the same
+/// bound as `--threads` (rayon alone would start any number). Unset or empty: `None` (all cores).
+///
+/// # Errors
+/// A value that is not a whole number in 1..=[`MAX_THREADS`] (rayon's own `0` = all cores is
+/// accepted as unset).
+pub fn threads_from_env() -> anyhow::Result<Option<usize>> {
+    let Some(v) = std::env::var_os("RAYON_NUM_THREADS") else {
+        return Ok(None);
+    };
+    let text = v.to_string_lossy();
+    if text.trim().is_empty() || text.trim() == "0" {
+        return Ok(None);
+    }
+    parse_threads(&text)
+        .map(Some)
+        .map_err(|e| anyhow::anyhow!("RAYON_NUM_THREADS={text}: {e} (or give --threads N)"))
 }
 
 fn parse_override(s: &str) -> Result<Override, String> {

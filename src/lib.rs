@@ -14,9 +14,10 @@ use std::ffi::OsString;
 
 use clap::Parser;
 
-pub use crate::cli::MAX_THREADS;
 use crate::cli::{Cli, Command};
+pub use crate::cli::{MAX_THREADS, threads_from_env};
 use crate::exit::Failure;
+use marsnet_output::console::note;
 
 /// Run the command line `args` (the program name first) as the `marsnet` binary does: print
 /// the report, notes and errors, and return the process exit code (0 success, 1 analysis
@@ -32,17 +33,13 @@ where
 {
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
-        Err(e) => {
-            // --help and --version print on stdout and succeed; usage errors exit 2.
-            let _ = e.print();
-            return e.exit_code();
-        }
+        Err(e) => return clap_exit(&e),
     };
     // Ctrl-C, SIGTERM (timeout, a batch scheduler) and SIGHUP remove the run's staging folder.
     if let Err(e) = marsnet_engine::remove_staging_on_signals() {
-        eprintln!(
+        note(&format!(
             "warning: cannot install signal handlers ({e}); an interrupted run may leave a .marsnet-partial folder"
-        );
+        ));
     }
     let ui = ui::Ui {
         quiet: cli.quiet,
@@ -51,7 +48,7 @@ where
     let code = match dispatch(&cli, &ui) {
         Ok(()) => 0,
         Err(f) => {
-            eprintln!("{}", f.message());
+            note(&f.message());
             f.code()
         }
     };
@@ -60,8 +57,31 @@ where
     code
 }
 
+/// The exit code of what clap stopped at: `--help` and `--version` print on stdout and succeed
+/// (exit 1 when stdout cannot take them, said on stderr); usage errors print on stderr and
+/// exit 2 whether or not stderr can take the message.
+fn clap_exit(e: &clap::Error) -> i32 {
+    use clap::error::ErrorKind;
+    let on_stdout = matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion);
+    let printed = e.print().and_then(|()| {
+        use std::io::Write;
+        std::io::stdout().flush()
+    });
+    match printed {
+        Err(err) if on_stdout && err.kind() != std::io::ErrorKind::BrokenPipe => {
+            note(&format!("error: writing the help to stdout: {err}"));
+            1
+        }
+        _ => e.exit_code(),
+    }
+}
+
 fn dispatch(cli: &Cli, ui: &ui::Ui) -> Result<(), Failure> {
-    if let Some(n) = cli.threads {
+    let threads = match cli.threads {
+        Some(n) => Some(n),
+        None => cli::threads_from_env().map_err(Failure::Input)?,
+    };
+    if let Some(n) = threads {
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)
             .build_global()
@@ -73,7 +93,12 @@ fn dispatch(cli: &Cli, ui: &ui::Ui) -> Result<(), Failure> {
         Command::Link(cmd) => commands::link(cmd, ui),
         Command::Scenarios { action } => scenarios::run(action),
         Command::Trade(a) => commands::trade(a, ui),
-        Command::Merge { dirs, out, force } => run::merged(dirs, out, *force, ui),
+        Command::Merge {
+            dirs,
+            out,
+            force,
+            verify,
+        } => run::merged(dirs, out, *force, *verify, ui),
         Command::Completions { shell } => help::completions(*shell),
         Command::Man { command } => help::man(command),
     }

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use marsnet_engine::{EngineError, Finished, RunRequest};
+use marsnet_engine::{EngineError, Finished, RunRequest, Verify};
 
 use crate::exit::Failure;
 use crate::ui::Ui;
@@ -31,7 +31,13 @@ pub fn execute(command: &str, req: &RunRequest, ui: &Ui) -> Result<(), Failure> 
 }
 
 /// Merge the shard folders of one run, then print its report.
-pub fn merged(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<(), Failure> {
-    let f = marsnet_catalog::merge(dirs, out, force, &ui.engine()).map_err(failure)?;
+pub fn merged(
+    dirs: &[PathBuf],
+    out: &Path,
+    force: bool,
+    verify: Verify,
+    ui: &Ui,
+) -> Result<(), Failure> {
+    let f = marsnet_catalog::merge(dirs, out, force, verify, &ui.engine()).map_err(failure)?;
     finished(&f, ui)
 }

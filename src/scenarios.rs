@@ -4,6 +4,7 @@ use marsnet_scenario::{embedded, embedded_scenarios};
 
 use crate::cli::ScenariosAction;
 use crate::exit::Failure;
+use crate::ui::write_stdout;
 
 /// List the embedded scenarios, or print one.
 pub fn run(action: &Option<ScenariosAction>) -> Result<(), Failure> {
@@ -14,23 +15,23 @@ pub fn run(action: &Option<ScenariosAction>) -> Result<(), Failure> {
                 .map(|s| s.name.len())
                 .max()
                 .unwrap_or(0);
+            let mut list = String::new();
             for s in embedded_scenarios() {
                 let tag = if s.default { " (default)" } else { "" };
-                println!(
-                    "{:<w$}  {:<7} {}{}",
+                list.push_str(&format!(
+                    "{:<w$}  {:<7} {}{}\n",
                     s.name,
                     s.command,
                     s.summary(),
                     tag,
                     w = w
-                );
+                ));
             }
-            Ok(())
+            write_stdout(list.as_bytes(), "the scenario list")
         }
         Some(ScenariosAction::Show { name }) => {
             let s = embedded(name).map_err(|e| Failure::Input(e.into()))?;
-            print!("{}", s.text);
-            Ok(())
+            write_stdout(s.text.as_bytes(), "the scenario")
         }
     }
 }

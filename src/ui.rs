@@ -36,14 +36,14 @@ impl Ui {
     /// A short note (suppressed by --quiet).
     pub fn note(&self, msg: impl AsRef<str>) {
         if !self.quiet {
-            eprintln!("{}", msg.as_ref());
+            marsnet_output::console::note(msg.as_ref());
         }
     }
 
     /// Detail shown only with -v.
     pub fn detail(&self, msg: impl AsRef<str>) {
         if self.verbose && !self.quiet {
-            eprintln!("{}", msg.as_ref());
+            marsnet_output::console::note(msg.as_ref());
         }
     }
 

@@ -4,7 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
-use marsnet_engine::{EngineError, Finished, RunRequest, ScenarioChoice, Study, StudyInfo, Ui};
+use marsnet_engine::{
+    EngineError, Finished, RunRequest, ScenarioChoice, Study, StudyInfo, Ui, Verify,
+};
 use marsnet_link::study as link;
 use marsnet_probes::study as target;
 use marsnet_scenario::Source;
@@ -119,17 +121,24 @@ pub fn run(command: &str, req: &RunRequest, ui: &Ui) -> Result<Finished, EngineE
 }
 
 /// Merge the shard folders `dirs` of one run into `out`: the first shard's manifest names the
-/// study; the engine verifies every shard and writes the files of the unsharded run.
+/// study; the engine verifies every shard (computing again the records `verify` names) and
+/// writes the files of the unsharded run.
 ///
 /// # Errors
 /// [`EngineError`]: no folders, a shard of a study without merge, shards that do not form one
 /// run.
-pub fn merge(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<Finished, EngineError> {
-    struct Merge<'a>(&'a [PathBuf], &'a Path, bool, &'a Ui);
+pub fn merge(
+    dirs: &[PathBuf],
+    out: &Path,
+    force: bool,
+    verify: Verify,
+    ui: &Ui,
+) -> Result<Finished, EngineError> {
+    struct Merge<'a>(&'a [PathBuf], &'a Path, bool, Verify, &'a Ui);
     impl Visit for Merge<'_> {
         type Output = Result<Finished, EngineError>;
         fn visit<S: Study + Send + 'static>(self, study: S) -> Self::Output {
-            marsnet_engine::merge(&study, self.0, self.1, self.2, self.3)
+            marsnet_engine::merge(&study, self.0, self.1, self.2, self.3, self.4)
         }
     }
     let Some(first) = dirs.first() else {
@@ -137,7 +146,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool, ui: &Ui) -> Result<Finis
     };
     let m = marsnet_engine::read_manifest(first)?;
     if info(&m.command).is_ok_and(|i| i.trials.is_some()) {
-        with_study(&m.command, Merge(dirs, out, force, ui))?
+        with_study(&m.command, Merge(dirs, out, force, verify, ui))?
     } else {
         Err(EngineError::Usage(format!(
             "`{}` is a shard of `{}`, which has no merge (only `target mc`, `tcm mc`, `link mc` and `trade`)",

@@ -52,10 +52,26 @@ pub fn compute<S: Study>(
         Some(p) => {
             let indices = ctx.shard.trials(p.trials);
             let progress = ctx.progress(S::INFO.label());
-            let records = run_trials(&indices, &progress, |i| {
+            // The first trial alone, to refuse a run whose records cannot fit in memory
+            // before the others are computed ([`crate::memory`]).
+            let mut records = Vec::new();
+            if let Some(&first) = indices.first() {
+                let record = study.trial(run, p.seed, first)?;
+                let label = S::INFO.label();
+                if let Some(problem) =
+                    crate::memory::too_large(&record, indices.len() as u64, label)
+                {
+                    let key = S::INFO.trials.map_or(label, |k| k.count_key);
+                    return Err(StudyError::input(key, problem));
+                }
+                records.reserve_exact(indices.len());
+                records.push(record);
+            }
+            let rest = indices.get(1..).unwrap_or_default();
+            records.extend(run_trials(rest, &progress, |i| {
                 ctx.check_cancel()?;
                 study.trial(run, p.seed, i)
-            })?;
+            })?);
             (indices, records)
         }
         None => (Vec::new(), Vec::new()),

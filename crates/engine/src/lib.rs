@@ -42,6 +42,7 @@
 mod compute;
 mod error;
 mod manifest;
+mod memory;
 mod merge;
 mod outputs;
 mod record_check;
@@ -55,7 +56,7 @@ pub use compute::{Computed, compute, plan};
 pub use error::{EngineError, StudyError, error_chain};
 pub use manifest::{MANIFEST_FILE, ShardManifest, read_manifest};
 pub use marsnet_output::dir::{MARKER_FILE, remove_staging_on_signals};
-pub use merge::merge;
+pub use merge::{MAX_RECORD_BYTES, MAX_TRIALS, Verify, merge};
 pub use outputs::Outputs;
 pub use record_check::{all_within, finite, within};
 pub use records::RECORDS_FILE;

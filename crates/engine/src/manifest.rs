@@ -41,7 +41,10 @@ pub struct ShardManifest {
     pub records_sha256: String,
 }
 
-/// Read and parse `dir/shard.json`.
+/// The most bytes a manifest may have (one is a few hundred).
+const MAX_MANIFEST_BYTES: u64 = 64 * 1024;
+
+/// Read and parse `dir/shard.json` (a regular file of at most 64 KiB).
 ///
 /// # Errors
 /// [`EngineError::Shard`] naming the folder when the file is missing or malformed.
@@ -51,11 +54,12 @@ pub fn read_manifest(dir: &Path) -> Result<ShardManifest, EngineError> {
         dir: dir.to_path_buf(),
         message,
     };
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        bad(format!(
-            "cannot read {MANIFEST_FILE} ({e}); is this the output of a `--shard K/N` run?"
-        ))
-    })?;
+    let text =
+        marsnet_scenario::read::read_text_capped(&path, MAX_MANIFEST_BYTES).map_err(|e| {
+            bad(format!(
+                "cannot read {MANIFEST_FILE} ({e}); is this the output of a `--shard K/N` run?"
+            ))
+        })?;
     let m: ShardManifest = serde_json::from_str(&text)
         .map_err(|e| bad(format!("{MANIFEST_FILE} is not a shard manifest: {e}")))?;
     if m.format != MANIFEST_FORMAT {

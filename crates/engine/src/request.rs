@@ -81,10 +81,10 @@ pub struct Ui {
 }
 
 impl Ui {
-    /// A short note on stderr (suppressed by `--quiet`).
+    /// A short note on stderr (suppressed by `--quiet`; dropped when stderr cannot take it).
     pub fn note(&self, msg: impl AsRef<str>) {
         if !self.quiet {
-            eprintln!("{}", msg.as_ref());
+            marsnet_output::console::note(msg.as_ref());
         }
     }
 }

@@ -100,11 +100,13 @@ pub fn run<S: Study>(study: &S, req: &RunRequest, ui: &Ui) -> Result<Finished, E
         }
     });
     if let Some(p) = plan
-        && shard.trials(p.trials).is_empty()
+        && shard.count as u64 > p.trials
     {
         return Err(EngineError::Usage(format!(
-            "shard {shard} of {} {} holds none",
+            "--shard {shard}: {} {} cannot be split into {} shards (N must be at most the {})",
             p.trials,
+            info.label(),
+            shard.count,
             info.label()
         )));
     }
@@ -187,7 +189,10 @@ pub(crate) fn commit<S: Study>(
         version: crate::VERSION.to_string(),
         command: command.clone(),
         seed,
-        argv: std::env::args().collect(),
+        // Lossy: a non-UTF-8 argument (a path) is recorded with U+FFFD, never a panic.
+        argv: std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect(),
         config_sha256: config_sha256.clone(),
     };
     let mut log = McapLog::create(&out.path().join("run.mcap"), &meta, config)?;

@@ -7,7 +7,7 @@
 
 use marsnet_engine::{
     Context, Done, Outputs, Run, RunRequest, ScenarioChoice, Study, StudyError, StudyInfo, Ui,
-    merge, run,
+    Verify, merge, run,
 };
 use marsnet_output::CsvTable;
 use marsnet_output::scene::log_message;
@@ -182,7 +182,7 @@ fn toy_drop_three_shards_merge_to_the_unsharded_run() {
         })
         .collect();
     let merged_dir = tmp.path().join("merged");
-    let merged = merge(&ToyDrop, &shards, &merged_dir, false, &ui).expect("merge");
+    let merged = merge(&ToyDrop, &shards, &merged_dir, false, Verify::All, &ui).expect("merge");
     assert_eq!(merged.report, whole.report);
     let results = |d: &std::path::Path| {
         let v: serde_json::Value =
@@ -221,12 +221,29 @@ fn toy_drop_three_shards_merge_to_the_unsharded_run() {
     let last = edited.len() - 1;
     edited[last] ^= 1;
     std::fs::write(shards[1].join("records.msgpack"), &edited).expect("edit");
-    let e = merge(&ToyDrop, &shards, &tmp.path().join("m2"), false, &ui).expect_err("edited");
+    let e = merge(
+        &ToyDrop,
+        &shards,
+        &tmp.path().join("m2"),
+        false,
+        Verify::All,
+        &ui,
+    )
+    .expect_err("edited");
     assert!(e.is_input() && e.to_string().contains("hash"), "{e}");
     std::fs::write(shards[1].join("records.msgpack"), &bytes).expect("restore");
-    let e = merge(&ToyDrop, &shards[..2], &tmp.path().join("m3"), false, &ui).expect_err("missing");
+    let e = merge(
+        &ToyDrop,
+        &shards[..2],
+        &tmp.path().join("m3"),
+        false,
+        Verify::All,
+        &ui,
+    )
+    .expect_err("missing");
     assert!(e.to_string().contains("shard 3/3 is missing"), "{e}");
-    let e = merge(&ToyDrop, &shards, &shards[0], true, &ui).expect_err("into an input");
+    let e =
+        merge(&ToyDrop, &shards, &shards[0], true, Verify::All, &ui).expect_err("into an input");
     assert!(e.is_input(), "{e}");
 }
 

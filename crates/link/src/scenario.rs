@@ -1025,11 +1025,13 @@ impl ReceiverConfig {
     }
 }
 
-/// The checks every asset shares: its receiver, and a name not used by an earlier asset.
+/// The checks every asset shares: its receiver, and a name that can enter file, column and
+/// topic names and is distinct from every earlier asset's ([`marsnet_output::names`]; `names`
+/// holds their keys).
 fn asset_into(c: &mut Checks, names: &mut BTreeSet<String>, name: &str, receiver: &ReceiverConfig) {
     receiver.validate_into(c.section("receiver"));
-    if !names.insert(name.to_owned()) {
-        c.push("name", "asset names must be unique");
+    if let Some(problem) = marsnet_output::names::check_name(name, names) {
+        c.push("name", problem);
     }
 }
 

@@ -5,6 +5,8 @@
 //! * [`summary`] — `summary.json` with the run header every command shares.
 //! * [`csv`] — CSV tables with a header row carrying units.
 //! * [`text`] — aligned text tables for stdout.
+//! * [`console`] — notes on stderr that never fail a run.
+//! * [`names`] — user-given names as they enter file, column and topic names.
 //!
 //! * [`mcap_log`] — `run.mcap` for Foxglove.
 //! * [`plot`] — figures as SVG and PNG.
@@ -15,9 +17,11 @@
 #[cfg(test)]
 extern crate self as marsnet_output;
 
+pub mod console;
 pub mod csv;
 pub mod dir;
 pub mod mcap_log;
+pub mod names;
 pub mod plot;
 pub mod scene;
 pub mod summary;

@@ -82,6 +82,11 @@ pub fn run(
     force: bool,
     quiet: bool,
 ) -> PyResult<(String, String)> {
+    let threads = match threads {
+        Some(n) => Some(n),
+        None => marsnet::threads_from_env()
+            .map_err(|e| errors::ScenarioError::new_err(format!("{e}")))?,
+    };
     let pool = match threads {
         None => None,
         Some(n) if (1..=marsnet::MAX_THREADS).contains(&n) => Some(

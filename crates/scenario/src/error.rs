@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use crate::table::ReadError;
+use crate::read::ReadError;
 
 /// Why a scenario could not be loaded.
 #[derive(Debug, thiserror::Error)]

@@ -17,7 +17,7 @@
 //! Numeric table files (atmosphere tables, antenna patterns) are read by [`table`]: one reader
 //! with the same located errors (file, line, column, what is allowed) and a file-size cap.
 //!
-//! Modules: `load` (layering), `overrides` (`--set`), `locate` (key → line), `validate`
+//! Modules: [`read`] (bounded reads of regular files), `load` (layering), `overrides` (`--set`), `locate` (key → line), `validate`
 //! ([`Validate`], [`Invalid`], [`Checks`], [`Rule`], [`resolve_path`]), `embedded` (compiled-in
 //! scenarios), `error`, [`table`] (numeric text tables).
 
@@ -26,6 +26,7 @@ mod error;
 mod load;
 mod locate;
 mod overrides;
+pub mod read;
 pub mod table;
 mod validate;
 
@@ -34,5 +35,6 @@ pub use error::ScenarioError;
 pub use load::{Loaded, Origin, Source, load, load_embedded, unsigned_at};
 pub use locate::line_of_key;
 pub use overrides::{Override, OverrideError};
-pub use table::{ReadError, TableError, TableLayout, TextTable};
+pub use read::ReadError;
+pub use table::{TableError, TableLayout, TextTable};
 pub use validate::{CheckedValue, Checks, Invalid, Rule, Validate, resolve_path};

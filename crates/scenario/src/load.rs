@@ -10,7 +10,8 @@ use crate::embedded::embedded;
 use crate::error::ScenarioError;
 use crate::locate::{key_on_line, line_of_key, line_of_offset};
 use crate::overrides::Override;
-use crate::table::{MAX_TABLE_FILE_BYTES, read_capped};
+use crate::read::read_text_capped;
+use crate::table::MAX_TABLE_FILE_BYTES;
 use crate::validate::Validate;
 
 /// Where a scenario's text came from.
@@ -37,10 +38,11 @@ pub struct Source {
 impl Source {
     /// Read a scenario file (at most [`MAX_TABLE_FILE_BYTES`]).
     pub fn from_path(path: &Path) -> Result<Self, ScenarioError> {
-        let text = read_capped(path, MAX_TABLE_FILE_BYTES).map_err(|source| ScenarioError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            read_text_capped(path, MAX_TABLE_FILE_BYTES).map_err(|source| ScenarioError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
         Ok(Self {
             origin: Origin::File(path.to_path_buf()),
             text,
@@ -110,11 +112,13 @@ pub fn unsigned_at<T: Serialize>(scenario: &T, key: &str) -> Option<u64> {
 }
 
 fn file_error(source: &Source, err: &toml::de::Error) -> ScenarioError {
-    let line = err.span().map(|s| line_of_offset(&source.text, s.start));
+    let at = err.span().map(|s| line_of_offset(&source.text, s.start));
+    // Text the caller composed has no lines the user wrote: name the key only.
+    let composed = matches!(source.origin, Origin::Text(_));
     ScenarioError::File {
         origin: source.name(),
-        line,
-        key: line.and_then(|l| key_on_line(&source.text, l)),
+        line: at.filter(|_| !composed),
+        key: at.and_then(|l| key_on_line(&source.text, l)),
         message: err.message().trim().to_string(),
     }
 }
@@ -207,6 +211,10 @@ where
                             .join(", "),
                         p.message
                     ),
+                    // Text the caller composed (a trade's flags) has no lines the user wrote.
+                    None if matches!(source.origin, Origin::Text(_)) => {
+                        format!("{}: key `{}`: {}", source.name(), p.key, p.message)
+                    }
                     None => match line_of_key(&source.text, &p.key) {
                         Some(l) => format!(
                             "scenario `{}`, line {l}, key `{}`: {}",

@@ -8,25 +8,21 @@
 /// 1-based line where `dotted` (e.g. `probe.beta_kg_m2`) is assigned in `text`, if found.
 pub fn line_of_key(text: &str, dotted: &str) -> Option<usize> {
     let mut table = String::new();
+    // Arrays of tables seen so far, by their resolved path (`orbiter`, `tcm[1].burn`), with
+    // how many elements each has.
     let mut arrays: std::collections::HashMap<String, usize> = std::collections::HashMap::new();
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if line.starts_with('[') {
             table = if line.starts_with("[[") {
-                let name = line
-                    .trim_matches(|c| c == '[' || c == ']')
-                    .trim()
-                    .to_string();
-                let k = arrays.entry(name.clone()).or_insert(0);
+                let name = line.trim_start_matches('[').split(']').next().unwrap_or("");
+                let path = resolve(name, &arrays);
+                let k = arrays.entry(path.clone()).or_insert(0);
                 *k += 1;
-                format!("{name}[{}]", *k - 1)
+                format!("{path}[{}]", *k - 1)
             } else {
-                line.trim_start_matches('[')
-                    .split(']')
-                    .next()
-                    .unwrap_or("")
-                    .trim()
-                    .to_string()
+                let name = line.trim_start_matches('[').split(']').next().unwrap_or("");
+                resolve(name, &arrays)
             };
             if table == dotted {
                 return Some(i + 1);
@@ -55,6 +51,30 @@ pub fn line_of_key(text: &str, dotted: &str) -> Option<usize> {
     None
 }
 
+/// A table header's dotted name as validation names it: every leading part that is an array
+/// of tables seen so far means its last element, as in TOML (`[orbiter.receiver]` after two
+/// `[[orbiter]]` is `orbiter[1].receiver`). The last part is left as written: an `[[array]]`
+/// header's caller adds the new element's index.
+fn resolve(name: &str, arrays: &std::collections::HashMap<String, usize>) -> String {
+    let parts: Vec<&str> = name
+        .split('.')
+        .map(|p| p.trim().trim_matches('"'))
+        .collect();
+    let mut path = String::new();
+    for (i, part) in parts.iter().enumerate() {
+        if i > 0 {
+            path.push('.');
+        }
+        path.push_str(part);
+        if i + 1 < parts.len()
+            && let Some(n) = arrays.get(&path)
+        {
+            path = format!("{path}[{}]", n - 1);
+        }
+    }
+    path
+}
+
 /// The key assigned on 1-based `line` of `text` (the text before `=`), if that line assigns one.
 pub(crate) fn key_on_line(text: &str, line: usize) -> Option<String> {
     let raw = text.lines().nth(line.checked_sub(1)?)?;
@@ -80,6 +100,11 @@ mod tests {
     const TABLES: &str = "a = 1\n[probe]\n# c\nbeta_kg_m2 = 10.0\n[entry]\nspeed_m_s = 6000\n";
     /// An array of tables with an inline table.
     const ARRAYS: &str = "[[tcm]]\nname = \"a\"\n[[tcm]]\nname = \"b\"\nod = { rho = 2 }\n";
+    /// Sub-tables of array elements (`[orbiter.receiver]` is the last orbiter's), and an array
+    /// nested in an array element.
+    const SUBTABLES: &str = "[[orbiter]]\nname = \"MRO\"\n[orbiter.receiver]\nthreshold_dbm = -150\n\
+        [[orbiter]]\nname = \"ODY\"\n[orbiter.receiver]\nthreshold_dbm = nan\n\
+        [[orbiter.pass]]\nstart = 1\n[[orbiter.pass]]\nstart = 2\n[tcm.od]\nrho = 3\n";
 
     #[test]
     fn finds_keys_in_tables() {
@@ -109,6 +134,17 @@ mod tests {
             for &(key, line) in keys {
                 assert_eq!(line_of_key(text, key), line, "{key} in {text:?}");
             }
+        }
+        for (key, line) in [
+            ("orbiter[0].receiver.threshold_dbm", Some(4)),
+            ("orbiter[1].receiver.threshold_dbm", Some(8)),
+            ("orbiter[1].name", Some(6)),
+            ("orbiter[1].pass[0].start", Some(10)),
+            ("orbiter[1].pass[1].start", Some(12)),
+            ("orbiter[0].pass[0].start", None),
+            ("tcm.od.rho", Some(14)),
+        ] {
+            assert_eq!(line_of_key(SUBTABLES, key), line, "{key} in SUBTABLES");
         }
         assert_eq!(key_on_line(TABLES, 4).as_deref(), Some("beta_kg_m2"));
         assert_eq!(key_on_line(TABLES, 3), None);

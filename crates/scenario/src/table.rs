@@ -56,7 +56,7 @@
 //! # Ok::<(), marsnet_scenario::table::TableError>(())
 //! ```
 
-use std::io::Read as _;
+use crate::read::{ReadError, read_text_capped};
 use std::path::{Path, PathBuf};
 
 /// The largest file [`read_text`] reads, bytes (64 MiB; the largest shipped table is < 1 MiB).
@@ -236,41 +236,9 @@ impl TableError {
     }
 }
 
-/// Why a text file could not be read (by [`read_text`], or as a scenario file).
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum ReadError {
-    /// Opening or reading failed, or the bytes are not UTF-8 (the message is the I/O error's).
-    #[error(transparent)]
-    Io(#[from] std::io::Error),
-    /// The file holds more than the limit (a device such as `/dev/zero`, or the wrong file).
-    #[error("the file holds more than {limit_bytes} bytes, the most marsnet reads as text")]
-    TooLarge {
-        /// The limit, bytes ([`MAX_TABLE_FILE_BYTES`]).
-        limit_bytes: u64,
-    },
-}
-
-/// Reads at most `limit` bytes of UTF-8 text from `path` (the same I/O errors as
-/// [`std::fs::read_to_string`] otherwise).
-pub(crate) fn read_capped(path: &Path, limit: u64) -> Result<String, ReadError> {
-    let file = std::fs::File::open(path)?;
-    let mut bytes = Vec::new();
-    file.take(limit.saturating_add(1)).read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > limit {
-        return Err(ReadError::TooLarge { limit_bytes: limit });
-    }
-    String::from_utf8(bytes).map_err(|_| {
-        ReadError::Io(std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            "stream did not contain valid UTF-8",
-        ))
-    })
-}
-
 /// The text of a table file, at most [`MAX_TABLE_FILE_BYTES`]; errors name the path.
 pub fn read_text(path: &Path) -> Result<String, TableError> {
-    read_capped(path, MAX_TABLE_FILE_BYTES).map_err(|source| TableError::Io {
+    read_text_capped(path, MAX_TABLE_FILE_BYTES).map_err(|source| TableError::Io {
         path: path.to_path_buf(),
         source,
     })
@@ -555,8 +523,8 @@ mod tests {
         let dir = tempfile::tempdir().unwrap_or_else(|e| panic!("{e}"));
         let path = dir.path().join("t.csv");
         std::fs::write(&path, "a,b\n1,2\n").unwrap_or_else(|e| panic!("{e}"));
-        let small = read_capped(&path, 8);
-        let large = read_capped(&path, 7);
+        let small = read_text_capped(&path, 8);
+        let large = read_text_capped(&path, 7);
         std::fs::write(&path, b"a,b\n\xff,2\n").unwrap_or_else(|e| panic!("{e}"));
         let binary = read_text(&path);
         assert!(
@@ -586,13 +554,11 @@ mod tests {
                 matches!(
                     zero,
                     Err(TableError::Io {
-                        source: ReadError::TooLarge {
-                            limit_bytes: MAX_TABLE_FILE_BYTES
-                        },
+                        source: ReadError::NotRegular { kind: "device" },
                         ..
                     })
                 ),
-                "/dev/zero must stop at the cap, got {zero:?}"
+                "/dev/zero is refused as a device, got {zero:?}"
             );
         }
     }

@@ -80,6 +80,10 @@ pub struct Shard {
 }
 
 impl Shard {
+    /// The most shards a run is split into (a bound that keeps a merge's bookkeeping and its
+    /// messages small; far above any cluster's job-array size).
+    pub const MAX_COUNT: usize = 1_000_000;
+
     /// The single shard `1/1` holding every trial.
     pub const fn whole() -> Self {
         Shard { index: 1, count: 1 }
@@ -89,10 +93,12 @@ impl Shard {
     ///
     /// # Errors
     ///
-    /// [`StatsError::BadShard`] unless `1 ≤ index ≤ count`.
+    /// [`StatsError::BadShard`] unless `1 ≤ index ≤ count ≤` [`Shard::MAX_COUNT`].
     pub fn new(index: usize, count: usize) -> Result<Self, StatsError> {
         let reason = if count == 0 {
             "shard count N must be at least 1"
+        } else if count > Self::MAX_COUNT {
+            "shard count N must be at most 1000000"
         } else if index == 0 {
             "shard number K is 1-based: need 1 <= K <= N"
         } else if index > count {

@@ -818,10 +818,7 @@ pub struct TcmTimeError {
 /// the TCM's columns in samples.csv and its MCAP topic and plot files, so the scenario requires
 /// it distinct per TCM.
 pub fn column_prefix(name: &str) -> String {
-    name.chars()
-        .filter(char::is_ascii_alphanumeric)
-        .map(|c| c.to_ascii_lowercase())
-        .collect()
+    marsnet_output::names::name_key(name)
 }
 
 /// A TCM epoch relative to launch or entry.
@@ -1287,17 +1284,10 @@ impl TcmScenario {
             let s = c.section(format!("tcm[{k}]"));
             m.validate_into(s, epochs, eval_before_entry_h, &mut previous);
         }
-        let mut prefixes = std::collections::HashSet::new();
+        let mut keys = std::collections::BTreeSet::new();
         for (k, m) in self.tcms.iter().enumerate() {
-            let p = column_prefix(&m.name);
-            if !p.is_empty() && !prefixes.insert(p.clone()) {
-                c.push(
-                    format!("tcm[{k}].name"),
-                    format!(
-                        "`{}` is not distinct from an earlier TCM's name (letters and digits, ignoring case: `{p}`)",
-                        m.name
-                    ),
-                );
+            if let Some(problem) = marsnet_output::names::check_name(&m.name, &mut keys) {
+                c.push(format!("tcm[{k}].name"), problem);
             }
         }
         if self.mc.joint_tcm3 {

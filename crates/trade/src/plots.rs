@@ -75,7 +75,8 @@ fn strictly_increasing(x: &[f64]) -> bool {
     x.windows(2).all(|w| w[0] < w[1]) && x.iter().all(|v| v.is_finite())
 }
 
-fn slug(metric: &str) -> String {
+/// A metric's plot-file stem part: lower-case letters and digits, `_` for anything else.
+pub(crate) fn slug(metric: &str) -> String {
     metric
         .chars()
         .map(|c| {

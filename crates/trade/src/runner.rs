@@ -20,6 +20,12 @@ pub trait PointRunner: Send + Sync {
     /// The scenario the overrides make ([`StudyError::Input`]) or the analysis.
     fn run(&self, overrides: &[Override]) -> Result<serde_json::Value, StudyError>;
 
+    /// The trial count of the run at `overrides` (`None` for a design run).
+    ///
+    /// # Errors
+    /// The scenario the overrides make ([`StudyError::Input`]).
+    fn trials_at(&self, overrides: &[Override]) -> Result<Option<u64>, StudyError>;
+
     /// (values computed, values reused) of the points' shared store so far (designs the
     /// points share, [`SharedStore`]).
     fn shared_counts(&self) -> (usize, usize);
@@ -56,6 +62,12 @@ impl<S: Study + Send> PointRunner for Runner<S> {
 
     fn shared_counts(&self) -> (usize, usize) {
         self.shared.counts()
+    }
+
+    fn trials_at(&self, overrides: &[Override]) -> Result<Option<u64>, StudyError> {
+        let loaded = load::<S::Scenario>(&self.source, overrides)
+            .map_err(|e| StudyError::input("the points' scenario", e))?;
+        Ok(S::plan(&loaded.scenario)?.map(|p| p.trials))
     }
 
     fn run(&self, overrides: &[Override]) -> Result<serde_json::Value, StudyError> {

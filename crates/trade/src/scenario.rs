@@ -12,8 +12,12 @@ pub const MAX_POINTS: u64 = 10_000;
 pub const MAX_VALUES: u64 = 1_000;
 /// The most metrics of one trade.
 pub const MAX_METRICS: usize = 50;
+/// The most characters of a metric path (it names a plot file).
+pub const MAX_METRIC_CHARS: usize = 128;
 /// The most fixed overrides.
 pub const MAX_SETS: usize = 200;
+/// The most trials of one trade, all points together (the largest single Monte Carlo run).
+pub const MAX_TRADE_TRIALS: u64 = 10_000_000;
 
 /// A study file: its `[trade]` table.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -95,6 +99,10 @@ impl std::str::FromStr for Vary {
             }),
             toml::Value::String(spec) => {
                 let range = spec.split_once("..").and_then(|(from, rest)| {
+                    // `10...12` is not a range from 10 to .12: the ends are plain numbers.
+                    if rest.starts_with('.') || from.trim_end().ends_with('.') {
+                        return None;
+                    }
                     let (to, count) = rest.split_once(':')?;
                     Some((
                         from.trim().parse::<f64>().ok()?,
@@ -126,7 +134,7 @@ impl TradeScenario {
     /// A value TOML cannot write.
     pub fn choice(&self) -> Result<marsnet_engine::ScenarioChoice, toml::ser::Error> {
         Ok(marsnet_engine::ScenarioChoice::Text {
-            name: "the command line".into(),
+            name: "the trade's flags (COMMAND, --vary, --metric, --set, --trials, --seed)".into(),
             text: toml::to_string(&TradeFile {
                 trade: self.clone(),
             })?,
@@ -206,15 +214,37 @@ impl Validate for TradeFile {
                     format!("1 to {MAX_METRICS} paths into results, e.g. \"total_dv_m_s.p99\""),
                 );
             }
+            let mut stems = std::collections::BTreeSet::new();
             for (i, m) in t.metrics.iter().enumerate() {
                 if let Err(e) = m.parse::<crate::MetricPath>() {
                     c.push(format!("metrics[{i}]"), e.to_string());
+                } else if m.chars().count() > MAX_METRIC_CHARS {
+                    c.push(
+                        format!("metrics[{i}]"),
+                        format!("at most {MAX_METRIC_CHARS} characters (it names a plot file)"),
+                    );
+                } else if !stems.insert(crate::plots::slug(m)) {
+                    c.push(
+                        format!("metrics[{i}]"),
+                        format!("`{m}` names the same plot file as an earlier metric"),
+                    );
                 }
             }
             if let Some(n) = t.trials
                 && (n == 0 || i64::try_from(n).is_err())
             {
                 c.push("trials", "a whole number ≥ 1");
+            } else if let Some(n) = t.trials
+                && t.points().saturating_mul(n) > MAX_TRADE_TRIALS
+            {
+                c.push(
+                    "trials",
+                    format!(
+                        "{} points × {n} trials = {} trials; at most {MAX_TRADE_TRIALS} in one trade",
+                        t.points(),
+                        t.points().saturating_mul(n)
+                    ),
+                );
             }
             if let Some(s) = t.seed
                 && i64::try_from(s).is_err()

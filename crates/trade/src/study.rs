@@ -14,7 +14,7 @@ use crate::grid::{Grid, inline};
 use crate::metric::MetricPath;
 use crate::results::{ParameterOut, PointOut, TradeResults};
 use crate::runner::PointRunner;
-use crate::scenario::{MAX_METRICS, TradeFile};
+use crate::scenario::{MAX_METRICS, MAX_TRADE_TRIALS, TradeFile};
 
 /// Builds the runner of an analysis command (`"tcm mc"`) on a base scenario: the catalogue of
 /// the binary, which knows every study.
@@ -142,6 +142,19 @@ impl Study for Trade {
                 Override::new(&format!("{key}={v}"))
                     .map_err(|e| StudyError::input("trade.trials", e))?,
             );
+        }
+        if let Some(per_point) = runner.trials_at(&base)? {
+            let total = t.points().saturating_mul(per_point);
+            if total > MAX_TRADE_TRIALS {
+                return Err(StudyError::input(
+                    "trade.trials",
+                    format!(
+                        "{} points × {per_point} trials = {total} trials; at most \
+                         {MAX_TRADE_TRIALS} in one trade (fewer points or trials)",
+                        t.points()
+                    ),
+                ));
+            }
         }
         let metrics = t
             .metrics

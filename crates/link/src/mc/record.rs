@@ -181,12 +181,9 @@ fn check_doppler(case: &CaseResult) -> Result<(), String> {
     Ok(())
 }
 
-/// Column-name prefix of an asset (lower-case alphanumerics).
+/// Column-name prefix of an asset (lower-case alphanumerics: [`marsnet_output::names::name_key`]).
 pub fn slug(name: &str) -> String {
-    name.chars()
-        .filter(char::is_ascii_alphanumeric)
-        .map(|c| c.to_ascii_lowercase())
-        .collect()
+    marsnet_output::names::name_key(name)
 }
 
 /// The names of the assets (all, in scenario order) and of the Earth stations among them:

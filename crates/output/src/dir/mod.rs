@@ -199,13 +199,15 @@ impl OutputDir {
     /// [`OutputError`]; every refusal of the location is [`OutputError::is_input`].
     pub fn create(dir: &Path, force: bool) -> Result<Self, OutputError> {
         let (parent, final_dir) = split(dir)?;
+        // First put back a previous output that a killed commit left aside, so the check below
+        // sees what the user last had.
+        staging::sweep_stale(&parent);
         let found = inspect(&final_dir, force)?;
         let location = |source| OutputError::Location {
             path: final_dir.clone(),
             source,
         };
         fs::create_dir_all(&parent).map_err(location)?;
-        staging::sweep_stale(&parent);
         let staging = staging::fresh_name(&parent, false);
         fs::create_dir(&staging).map_err(location)?;
         staging::register(&staging);
@@ -267,55 +269,115 @@ impl OutputDir {
 
     /// Move the staged files into place and return the final directory.
     ///
+    /// At every instant either the previous output or the new one stands at the output path:
+    /// a previous output is swapped with the staging folder in one rename (`RENAME_EXCHANGE`),
+    /// then removed. Where the file system cannot exchange, the previous output is renamed
+    /// aside carrying the name to restore it as, and a run that finds it after a kill puts it
+    /// back ([`staging::sweep_stale`]).
+    ///
     /// # Errors
     /// [`OutputError::Changed`] when the output path no longer is what the run found at its
     /// start (nothing is replaced); [`OutputError::Io`] when a rename fails.
     pub fn commit(mut self) -> Result<PathBuf, OutputError> {
         let mut registry = staging::lock();
-        let aside = match self.found {
-            Found::Vacant => None,
-            Found::Previous => Some(self.move_previous_aside()?),
-        };
-        if let Err(source) = fs::rename(&self.staging, &self.final_dir) {
-            if let Some(old) = &aside {
-                // Put the old output back; the error below is what the user needs to see.
-                let _ = fs::rename(old, &self.final_dir);
+        let replaced = match self.found {
+            Found::Vacant => {
+                fs::rename(&self.staging, &self.final_dir).map_err(|e| self.rename_error(e))?;
+                None
             }
-            return Err(match source.raw_os_error() {
-                Some(code)
-                    if [
-                        rustix::io::Errno::NOTEMPTY.raw_os_error(),
-                        rustix::io::Errno::EXIST.raw_os_error(),
-                        rustix::io::Errno::NOTDIR.raw_os_error(),
-                        rustix::io::Errno::ISDIR.raw_os_error(),
-                    ]
-                    .contains(&code) =>
-                {
-                    OutputError::Changed(self.final_dir.clone())
-                }
-                _ => OutputError::Io {
-                    what: "cannot move output into place at",
-                    path: self.final_dir.clone(),
-                    source,
-                },
-            });
-        }
+            Found::Previous => Some(self.replace_previous()?),
+        };
         self.committed = true;
-        staging::forget(&mut registry, &self.staging);
-        drop(registry);
-        if let Some(old) = aside {
-            // Best effort: a folder left here is marked and swept by a later run.
-            let _ = fs::remove_dir_all(&old);
+        registry.committed(&self.staging, &self.final_dir, replaced.as_deref());
+        if let Some(old) = replaced {
+            // A folder that cannot be removed is marked and swept by a later run.
+            staging::remove_tree(&old);
+            registry.removed(&old);
         }
         Ok(self.final_dir.clone())
     }
 
-    /// Rename the previous output (found marked at the start) to a fresh hidden name, and check
-    /// that what moved is still marsnet's folder.
-    fn move_previous_aside(&self) -> Result<PathBuf, OutputError> {
+    /// A failed rename onto the output path: something else put a folder or file there.
+    fn rename_error(&self, source: std::io::Error) -> OutputError {
+        match source.raw_os_error() {
+            Some(code)
+                if [
+                    rustix::io::Errno::NOTEMPTY.raw_os_error(),
+                    rustix::io::Errno::EXIST.raw_os_error(),
+                    rustix::io::Errno::NOTDIR.raw_os_error(),
+                    rustix::io::Errno::ISDIR.raw_os_error(),
+                    rustix::io::Errno::NOENT.raw_os_error(),
+                ]
+                .contains(&code) =>
+            {
+                OutputError::Changed(self.final_dir.clone())
+            }
+            _ => OutputError::Io {
+                what: "cannot move output into place at",
+                path: self.final_dir.clone(),
+                source,
+            },
+        }
+    }
+
+    /// Put the staged folder at the output path in place of the previous output (found marked
+    /// at the start and checked again): one exchanging rename, or two renames where the file
+    /// system has no exchange. Returns where the previous output is now, to be removed.
+    fn replace_previous(&self) -> Result<PathBuf, OutputError> {
+        if !staging::is_marked(&self.final_dir) {
+            return Err(OutputError::Changed(self.final_dir.clone()));
+        }
+        let exchanged = rustix::fs::renameat_with(
+            rustix::fs::CWD,
+            &self.staging,
+            rustix::fs::CWD,
+            &self.final_dir,
+            rustix::fs::RenameFlags::EXCHANGE,
+        );
+        match exchanged {
+            Ok(()) => {
+                // The staging name now holds what stood at the output path.
+                if staging::is_marked(&self.staging) {
+                    Ok(self.staging.clone())
+                } else {
+                    let _ = rustix::fs::renameat_with(
+                        rustix::fs::CWD,
+                        &self.staging,
+                        rustix::fs::CWD,
+                        &self.final_dir,
+                        rustix::fs::RenameFlags::EXCHANGE,
+                    );
+                    Err(OutputError::Changed(self.final_dir.clone()))
+                }
+            }
+            Err(e)
+                if [
+                    rustix::io::Errno::INVAL,
+                    rustix::io::Errno::NOSYS,
+                    rustix::io::Errno::OPNOTSUPP,
+                ]
+                .contains(&e) =>
+            {
+                self.replace_in_two_renames()
+            }
+            Err(e) => Err(self.rename_error(e.into())),
+        }
+    }
+
+    /// [`Self::replace_previous`] without an exchanging rename: the previous output is told its
+    /// own name ([`staging::RESTORE_FILE`]), renamed aside, checked to be the marked folder, and
+    /// the staged folder renamed into place (the previous one put back if that fails).
+    fn replace_in_two_renames(&self) -> Result<PathBuf, OutputError> {
         let parent = self.staging.parent().unwrap_or(Path::new("."));
+        let name = self.final_dir.file_name().unwrap_or_default();
+        let restore = self.final_dir.join(staging::RESTORE_FILE);
+        fs::write(&restore, name.as_encoded_bytes()).map_err(io(
+            "cannot prepare the replacement of the previous output",
+            &restore,
+        ))?;
         let aside = staging::fresh_name(parent, true);
         if let Err(e) = fs::rename(&self.final_dir, &aside) {
+            let _ = fs::remove_file(&restore);
             return Err(if e.kind() == std::io::ErrorKind::NotFound {
                 OutputError::Changed(self.final_dir.clone())
             } else {
@@ -326,9 +388,18 @@ impl OutputDir {
                 }
             });
         }
+        let put_back = || {
+            if fs::rename(&aside, &self.final_dir).is_ok() {
+                let _ = fs::remove_file(&restore);
+            }
+        };
         if !staging::is_marked(&aside) {
-            let _ = fs::rename(&aside, &self.final_dir);
+            put_back();
             return Err(OutputError::Changed(self.final_dir.clone()));
+        }
+        if let Err(e) = fs::rename(&self.staging, &self.final_dir) {
+            put_back();
+            return Err(self.rename_error(e));
         }
         Ok(aside)
     }
@@ -338,7 +409,7 @@ impl Drop for OutputDir {
     fn drop(&mut self) {
         if !self.committed {
             let mut registry = staging::lock();
-            let _ = fs::remove_dir_all(&self.staging);
+            staging::remove_tree(&self.staging);
             staging::forget(&mut registry, &self.staging);
         }
     }
