@@ -69,7 +69,14 @@ fn clap_exit(e: &clap::Error) -> i32 {
     });
     match printed {
         Err(err) if on_stdout && err.kind() != std::io::ErrorKind::BrokenPipe => {
-            note(&format!("error: writing the help to stdout: {err}"));
+            note(&format!(
+                "error: writing {} to stdout: {err}",
+                if e.kind() == ErrorKind::DisplayVersion {
+                    "the version"
+                } else {
+                    "the help"
+                }
+            ));
             1
         }
         _ => e.exit_code(),

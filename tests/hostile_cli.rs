@@ -12,7 +12,7 @@ use std::os::unix::ffi::OsStrExt;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-use common::{marsnet, marsnet_fails, marsnet_ok, text};
+use common::{leftovers, marsnet, marsnet_fails, marsnet_ok, text};
 
 fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_marsnet")
@@ -42,15 +42,6 @@ fn committed_command(dir: &Path) -> Option<String> {
         dir.display()
     );
     v["command"].as_str().map(str::to_string)
-}
-
-/// The names in `dir` that marsnet's staging and replaced folders use.
-fn leftovers(dir: &Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .expect("read")
-        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-        .filter(|n| n.starts_with(".marsnet-"))
-        .collect()
 }
 
 fn no_panic(out: &Output) {
@@ -474,42 +465,14 @@ fn counts_that_exhaust_the_machine_are_refused() {
         2,
         &["mc.samples", "need about", "GiB", "--shard"],
     );
-    marsnet_fails(
-        &[
-            "-q",
-            "trade",
-            "tcm",
-            "mc",
-            "--vary",
-            "mc.seed=[1, 2]",
-            "--metric",
-            "total_dv_m_s.p99",
-            "--trials",
-            "9000000",
-            "--out",
-            "t",
-        ],
+    trade_fails(
         tmp.path(),
-        2,
+        &["mc.seed=[1, 2]", "--trials", "9000000"],
         &["2 points × 9000000 trials", "at most 10000000"],
     );
-    marsnet_fails(
-        &[
-            "-q",
-            "trade",
-            "tcm",
-            "mc",
-            "--vary",
-            "mc.seed=[1, 2]",
-            "--metric",
-            "total_dv_m_s.p99",
-            "--set",
-            "mc.samples=9000000",
-            "--out",
-            "t",
-        ],
+    trade_fails(
         tmp.path(),
-        2,
+        &["mc.seed=[1, 2]", "--set", "mc.samples=9000000"],
         &["2 points × 9000000 trials"],
     );
     for (value, code) in [("100000", 2), ("5000", 2), ("abc", 2), ("2", 0), ("0", 0)] {
@@ -579,43 +542,26 @@ fn errors_name_the_line_of_sub_table_values_and_the_flags_of_a_trade() {
         &[&line, "orbiter[0].receiver.threshold_dbm"],
     );
     assert!(!err.contains("default value"), "{err}");
-    let err = marsnet_fails(
-        &[
-            "-q",
-            "trade",
-            "tcm",
-            "mc",
-            "--vary",
-            "mc.seed=1..2:0",
-            "--metric",
-            "total_dv_m_s.p99",
-            "--out",
-            "t",
-        ],
+    let err = trade_fails(
         tmp.path(),
-        2,
+        &["mc.seed=1..2:0"],
         &["trade.vary[0].count", "--vary"],
     );
     for wrong in ["the command line", "default value", "line "] {
         assert!(!err.contains(wrong), "{wrong:?} in {err}");
     }
-    marsnet_fails(
-        &[
-            "-q",
-            "trade",
-            "tcm",
-            "mc",
-            "--vary",
-            "mc.seed=10...12:3",
-            "--metric",
-            "total_dv_m_s.p99",
-            "--out",
-            "t",
-        ],
-        tmp.path(),
-        2,
-        &["FROM..TO:COUNT"],
-    );
+    trade_fails(tmp.path(), &["mc.seed=10...12:3"], &["FROM..TO:COUNT"]);
+}
+
+/// `marsnet -q trade tcm mc --vary VARY --metric total_dv_m_s.p99 EXTRA... --out t` must fail
+/// with exit 2 and every needle in its message (returned).
+fn trade_fails(cwd: &Path, vary_and_extra: &[&str], needles: &[&str]) -> String {
+    let (vary, extra) = vary_and_extra.split_first().expect("a --vary");
+    let mut args = vec!["-q", "trade", "tcm", "mc", "--vary", vary];
+    args.extend(["--metric", "total_dv_m_s.p99"]);
+    args.extend(extra);
+    args.extend(["--out", "t"]);
+    marsnet_fails(&args, cwd, 2, needles)
 }
 
 /// `--force` says in its help what it does to files a user put inside a marsnet output folder.
@@ -637,26 +583,6 @@ fn force_help_says_that_files_inside_go_with_the_folder() {
     }
 }
 
-/// Rewrite a shard's records with `edit` and forge its manifest's hash to match.
-fn forge(shard: &Path, edit: impl FnOnce(&mut Vec<(u64, serde_json::Value)>)) {
-    use sha2::Digest;
-    let file = shard.join("records.msgpack");
-    let mut recs: Vec<(u64, serde_json::Value)> =
-        rmp_serde::from_slice(&std::fs::read(&file).expect("read")).expect("decode");
-    edit(&mut recs);
-    let bytes = rmp_serde::to_vec(&recs).expect("encode");
-    std::fs::write(&file, &bytes).expect("write");
-    let hash: String = sha2::Sha256::digest(&bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect();
-    let manifest = shard.join("shard.json");
-    let mut m: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&manifest).expect("read")).expect("json");
-    m["records_sha256"] = hash.into();
-    std::fs::write(&manifest, m.to_string()).expect("write");
-}
-
 /// One plausible edit of any record of a shard, its hash forged, is refused by the default
 /// merge (every record is computed again); `--verify sample=M` with M at least the shard's
 /// size does the same, and a bad `--verify` is a usage error.
@@ -668,18 +594,9 @@ fn merge_refuses_any_edited_record_with_a_forged_hash() {
     // Shard 2 holds trials 1, 4, …, 28: edit each position in turn (first, middle, last and the
     // ones between, which a spot check of three would miss).
     for (pos, verify) in [(1, "all"), (3, "all"), (6, "sample=10"), (8, "all")] {
-        let copy = tempfile::tempdir().expect("tempdir");
-        for n in &names {
-            std::fs::create_dir(copy.path().join(n)).expect("mkdir");
-            for e in std::fs::read_dir(tmp.path().join(n)).expect("read") {
-                let e = e.expect("entry");
-                if e.file_type().expect("type").is_file() {
-                    std::fs::copy(e.path(), copy.path().join(n).join(e.file_name())).expect("copy");
-                }
-            }
-        }
+        let copy = common::copy_shards(tmp.path(), &names);
         let trial = 1 + 3 * pos;
-        forge(&copy.path().join(&names[1]), |r| {
+        common::forge(&copy.path().join(&names[1]), |r| {
             let v = r[pos].1[2].as_f64().expect("center error");
             r[pos].1[2] = (v * 1.07).into();
         });

@@ -282,3 +282,48 @@ pub fn assert_same_run(a: &Path, b: &Path) -> Compared {
         plots,
     }
 }
+
+/// Rewrite a shard's records with `edit` and forge its manifest's hash to match, so only the
+/// record checks and merge's re-computation of the trials can catch the edit.
+pub fn forge(shard: &Path, edit: impl FnOnce(&mut Vec<(u64, serde_json::Value)>)) {
+    use sha2::Digest;
+    let file = shard.join("records.msgpack");
+    let mut recs: Vec<(u64, serde_json::Value)> =
+        rmp_serde::from_slice(&std::fs::read(&file).expect("read")).expect("decode");
+    edit(&mut recs);
+    let bytes = rmp_serde::to_vec(&recs).expect("encode");
+    std::fs::write(&file, &bytes).expect("write");
+    let hash: String = sha2::Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    let manifest = shard.join("shard.json");
+    let mut m: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&manifest).expect("read")).expect("json");
+    m["records_sha256"] = hash.into();
+    std::fs::write(&manifest, m.to_string()).expect("write");
+}
+
+/// Copy the shard folders `names` of `from` into a fresh folder.
+pub fn copy_shards(from: &Path, names: &[String]) -> tempfile::TempDir {
+    let to = tempfile::tempdir().expect("tempdir");
+    for n in names {
+        std::fs::create_dir(to.path().join(n)).expect("mkdir");
+        for e in std::fs::read_dir(from.join(n)).expect("read") {
+            let e = e.expect("entry");
+            if e.file_type().expect("type").is_file() {
+                std::fs::copy(e.path(), to.path().join(n).join(e.file_name())).expect("copy");
+            }
+        }
+    }
+    to
+}
+
+/// The staging and replaced folders marsnet has left in `dir`.
+pub fn leftovers(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .expect("read")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".marsnet-"))
+        .collect()
+}

@@ -127,7 +127,17 @@ fn file_errors_name_the_path_and_keep_the_cause() {
     let bad = dir.path().join("bad.txt");
     std::fs::write(&bad, "HgtMOLA Denkgm3\n0 1e-2\n0.5 oops\n").unwrap_or_else(|e| panic!("{e}"));
     let missing = Path::new("/nonexistent-marsnet-dir/no-such-table.csv");
+    // Over the 64 MiB cap (a sparse file: its size is refused before anything is read).
+    let huge = dir.path().join("huge.csv");
+    std::fs::File::create(&huge)
+        .and_then(|f| f.set_len((64 << 20) + 1))
+        .unwrap_or_else(|e| panic!("{e}"));
     let mut cases = vec![
+        (
+            huge.as_path(),
+            TableFormat::Csv,
+            vec!["huge.csv", "more than 67108864 bytes"],
+        ),
         (
             bad.as_path(),
             TableFormat::MarsgramOutput,
@@ -140,7 +150,10 @@ fn file_errors_name_the_path_and_keep_the_cause() {
         ),
     ];
     if Path::new("/dev/zero").exists() {
-        let endless = vec!["atmosphere table `/dev/zero`", "more than 67108864 bytes"];
+        let endless = vec![
+            "atmosphere table `/dev/zero`",
+            "not a regular file (a device)",
+        ];
         cases.push((Path::new("/dev/zero"), TableFormat::Csv, endless));
     }
     for (path, format, parts) in cases {

@@ -388,13 +388,21 @@ mod tests {
             matches!(e, ScenarioError::Io { .. }) && e.to_string().contains("s.toml"),
             "{e}"
         );
+        // A file over the cap (sparse: its size is all there is), and an endless device.
+        let dir = tempfile::tempdir().expect("tempdir");
+        let big = dir.path().join("big.toml");
+        std::fs::File::create(&big)
+            .and_then(|f| f.set_len(MAX_TABLE_FILE_BYTES + 1))
+            .expect("sparse file");
+        let mut cases = vec![(big, "more than 67108864 bytes")];
         if Path::new("/dev/zero").exists() {
-            let e = Source::from_path(Path::new("/dev/zero")).expect_err("endless");
+            cases.push(("/dev/zero".into(), "not a regular file (a device)"));
+        }
+        for (path, wanted) in cases {
+            let e = Source::from_path(&path).expect_err("refused");
             let cause = std::error::Error::source(&e).map(ToString::to_string);
             assert!(
-                cause
-                    .as_ref()
-                    .is_some_and(|c| c.contains("more than 67108864 bytes")),
+                cause.as_ref().is_some_and(|c| c.contains(wanted)),
                 "{e}: {cause:?}"
             );
         }
