@@ -58,9 +58,8 @@ pub fn compute<S: Study>(
             if let Some(&first) = indices.first() {
                 let record = study.trial(run, p.seed, first)?;
                 let label = S::INFO.label();
-                if let Some(problem) =
-                    crate::memory::too_large(&record, indices.len() as u64, label)
-                {
+                let (n, factor) = (indices.len() as u64, S::MEMORY_PER_RECORD_BYTE);
+                if let Some(problem) = crate::memory::too_large(&record, n, label, factor) {
                     let key = S::INFO.trials.map_or(label, |k| k.count_key);
                     return Err(StudyError::input(key, problem));
                 }

@@ -401,7 +401,10 @@ pub fn merge<S: Study>(
         }
         encoded = encoded.saturating_add(len);
     }
-    if let Some(problem) = crate::memory::exceeds(encoded, shards[0].1.total_trials, info.label()) {
+    let trials = shards[0].1.total_trials;
+    if let Some(problem) =
+        crate::memory::exceeds(encoded, trials, info.label(), S::MEMORY_PER_RECORD_BYTE)
+    {
         return Err(EngineError::Merge(format!("cannot merge here: {problem}")));
     }
     let mut all: Vec<(u64, S::Record)> = Vec::new();

@@ -242,6 +242,12 @@ pub trait Study: Sync {
     /// Name and flags.
     const INFO: StudyInfo;
 
+    /// Bytes of memory a held record takes, with its share of the tables built from it, per
+    /// byte of its MessagePack encoding: what [`crate::run`] and [`crate::merge`] multiply the
+    /// first record's size and the trial count by to refuse a run that cannot fit in memory.
+    /// Measure it (peak RSS over trials against the record's encoded size) for a new study.
+    const MEMORY_PER_RECORD_BYTE: u64 = 10;
+
     /// The trial count and seed of `scenario`. Default: read at the keys
     /// [`StudyInfo::trials`] names ([`crate::plan`]); a study whose trials are derived (a
     /// trade's grid points) computes them.

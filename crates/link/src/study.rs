@@ -110,6 +110,8 @@ impl Study for Mc {
     type Results = McResults;
 
     const INFO: StudyInfo = StudyInfo::monte_carlo("link", "mc", "mc.cases", "mc.seed");
+    /// Measured 1.25: 49 KB a case in memory against 39 KB encoded (900 cases).
+    const MEMORY_PER_RECORD_BYTE: u64 = 2;
 
     fn announce(&self, ctx: &Context<'_, LinkScenario>) -> String {
         let sc = ctx.scenario;

@@ -141,6 +141,8 @@ impl Study for Mc {
     type Results = McResults;
 
     const INFO: StudyInfo = StudyInfo::monte_carlo("tcm", "mc", "mc.samples", "mc.seed");
+    /// Measured 9.1: 5.2 KB a sample in memory against 576 B encoded.
+    const MEMORY_PER_RECORD_BYTE: u64 = 10;
 
     fn announce(&self, ctx: &Context<'_, TcmScenario>) -> String {
         let sc = ctx.scenario;

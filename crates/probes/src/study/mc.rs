@@ -125,6 +125,8 @@ impl Study for Mc {
     type Results = TargetMcResults;
 
     const INFO: StudyInfo = StudyInfo::monte_carlo("target", "mc", "mc.trials", "mc.seed");
+    /// Measured 3.2: 2.35 KB a trial in memory against 740 B encoded.
+    const MEMORY_PER_RECORD_BYTE: u64 = 4;
 
     fn announce(&self, ctx: &Context<'_, TargetScenario>) -> String {
         let sc = ctx.scenario;
