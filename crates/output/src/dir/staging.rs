@@ -150,8 +150,15 @@ pub(crate) fn sweep_stale(parent: &Path) {
 /// Where a replaced output cut off mid-commit goes back to: the name in its [`RESTORE_FILE`],
 /// when that is one plain folder name and nothing stands there now.
 fn restore_target(parent: &Path, aside: &Path) -> Option<PathBuf> {
-    let name = fs::read_to_string(aside.join(RESTORE_FILE)).ok()?;
-    let name = Path::new(name.trim_end_matches('\n'));
+    use std::os::unix::ffi::OsStrExt;
+    let file = aside.join(RESTORE_FILE);
+    // A plain file of one name (never a FIFO or a link planted there to stall the sweep).
+    let meta = fs::symlink_metadata(&file).ok()?;
+    if !meta.is_file() || meta.len() > 4096 {
+        return None;
+    }
+    let bytes = fs::read(&file).ok()?;
+    let name = Path::new(std::ffi::OsStr::from_bytes(&bytes));
     let mut parts = name.components();
     let plain = matches!(
         (parts.next(), parts.next()),
