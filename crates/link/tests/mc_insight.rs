@@ -12,22 +12,17 @@ use marsnet_link::mc::{results_of, run_cases};
 use marsnet_link::scenario::LinkScenario;
 
 #[test]
-fn insight_900_cases_findings_and_budget() {
+fn insight_900_cases_findings() {
     let sc = LinkScenario::default();
     let (eph, entry) = ephemeris(&sc).unwrap();
     let d = run_with(&sc, &eph, entry).unwrap();
-    let t = std::time::Instant::now();
+    // The time of the 900 cases is the `link_mc_900_cases` benchmark's, not this test's.
     let setup = McSetup::new(&sc, d, eph, entry).unwrap();
     let d = setup.design();
     let cases: Vec<u64> = (0..sc.mc.cases as u64).collect();
     let r = run_cases(&setup, &cases, &quiet()).unwrap();
-    let s = t.elapsed().as_secs_f64();
-    println!(
-        "{} cases x {} assets in {s:.2} s (budget 10 s)",
-        r.len(),
-        d.assets.len()
-    );
-    assert!(s < 10.0);
+    println!("{} cases x {} assets", r.len(), d.assets.len());
+    assert_eq!(r.len(), 900);
     let res = results_of(&sc, d, &r);
     let m = |asset: &str, key: &str| {
         res.metrics

@@ -973,8 +973,10 @@ mod tests {
         );
     }
 
+    /// 5000 Monte-Carlo-like solves and 5000 on interior optima (the Newton path) all converge
+    /// (their time is the `tcm_mc_one_sample` benchmark's, not a test's).
     #[test]
-    fn timing_5000_solves() {
+    fn five_thousand_monte_carlo_like_solves_converge() {
         let mut rng = Rng(0x1234_5678_9ABC_DEF1);
         // Monte-Carlo-like: a few (K1, K2) pairs, many samples each.
         let mut work = Vec::new();
@@ -984,7 +986,6 @@ mod tests {
             let samples: Vec<_> = (0..500).map(|_| rng.targets(bad)).collect();
             work.push((opt, samples));
         }
-        let t0 = std::time::Instant::now();
         let mut total = 0.0;
         let mut iters = 0usize;
         let mut max_iters = 0usize;
@@ -996,14 +997,11 @@ mod tests {
                 max_iters = max_iters.max(s.iterations);
             }
         }
-        let dt = t0.elapsed().as_secs_f64();
         println!(
-            "timing: 5000 solves in {:.3} ms ({:.2} µs/solve; mean {:.2} iterations, max {max_iters}; checksum {total:e}); expected < 500 ms",
-            dt * 1e3,
-            dt * 1e6 / 5000.0,
+            "5000 solves: mean {:.2} iterations, max {max_iters}; checksum {total:e}",
             iters as f64 / 5000.0
         );
-        assert!(dt < 0.5, "5000 solves expected < 0.5 s, got {dt} s");
+        assert!(total.is_finite(), "every total is finite");
         // The same on interior optima only (the Newton path).
         let mut interior = Vec::new();
         while interior.len() < 5000 {
@@ -1017,21 +1015,13 @@ mod tests {
             }
         }
         interior.truncate(5000);
-        let t0 = std::time::Instant::now();
         let mut iters = 0usize;
         for (opt, m1, o2) in &interior {
             iters += opt.solve(m1, o2).expect("solve").iterations;
         }
-        let dt = t0.elapsed().as_secs_f64();
         println!(
-            "timing (interior optima only): 5000 solves in {:.3} ms ({:.2} µs/solve; mean {:.2} iterations)",
-            dt * 1e3,
-            dt * 1e6 / 5000.0,
+            "interior optima only: 5000 solves, mean {:.2} iterations",
             iters as f64 / 5000.0
-        );
-        assert!(
-            dt < 0.5,
-            "5000 interior solves expected < 0.5 s, got {dt} s"
         );
     }
 }

@@ -1340,8 +1340,10 @@ mod tests {
         );
     }
 
+    /// 5000 approach-like samples, each solved at TCM-1 and at TCM-2, all converge (their time
+    /// is the `tcm_mc_one_sample` benchmark's, not a test's).
     #[test]
-    fn timing_5000_samples_two_solves_each() {
+    fn five_thousand_samples_solve_at_tcm1_and_tcm2() {
         let mut rng = Rng(0x1234_5678_9ABC_DEF1);
         // Approach-like: the B-plane authority per m/s shrinks from TCM-1 to TCM-3; 500 km bias.
         let mut work = Vec::new();
@@ -1358,7 +1360,6 @@ mod tests {
                 .collect();
             work.push((opt, samples));
         }
-        let t0 = std::time::Instant::now();
         let (mut checksum, mut iters, mut max_it) = (0.0, 0usize, 0usize);
         for (opt, samples) in &work {
             for (m1, m2) in samples {
@@ -1370,13 +1371,10 @@ mod tests {
                 max_it = max_it.max(s.iterations).max(t.iterations);
             }
         }
-        let dt = t0.elapsed().as_secs_f64();
         println!(
-            "timing: 5000 samples × 2 solves in {:.1} ms ({:.2} µs per solve; mean {:.1} Newton steps, max {max_it}; checksum {checksum:e}); budget 20 µs",
-            dt * 1e3,
-            dt * 1e6 / 10000.0,
+            "5000 samples × 2 solves: mean {:.1} Newton steps, max {max_it}; checksum {checksum:e}",
             iters as f64 / 10000.0
         );
-        assert!(dt < 5.0, "10000 solves expected well under 5 s, got {dt} s");
+        assert!(checksum.is_finite(), "every total is finite");
     }
 }

@@ -1,7 +1,5 @@
 #![allow(clippy::unwrap_used)]
 
-use std::time::Instant;
-
 use plotters::prelude::*;
 
 use super::draw::{draw_figure, prepare_chart};
@@ -336,24 +334,26 @@ fn log_chart_renders() {
     check_outputs(&render(&chart, dir.path(), "log").unwrap(), "Decay");
 }
 
+/// 30 000 markers render (their time is the `plot_30000_markers` benchmark's).
 #[test]
-fn thirty_thousand_markers_are_fast() {
+fn thirty_thousand_markers_render() {
+    let dir = tempfile::tempdir().unwrap();
+    check_outputs(
+        &render(&many_markers(), dir.path(), "many").unwrap(),
+        "many",
+    );
+}
+
+/// A scatter of 30 000 markers (`benches/plot.rs` draws the same kind).
+fn many_markers() -> Chart {
     let mut rng = Rng(11);
     let pts: Vec<(f64, f64)> = (0..30_000).map(|_| (rng.normal(), rng.normal())).collect();
-    let chart = Chart {
+    Chart {
         title: "many".into(),
         series: vec![Series::markers("cloud", pts, PALETTE[0], Marker::Circle)],
         aspect: Aspect::Equal,
         ..Chart::default()
-    };
-    let dir = tempfile::tempdir().unwrap();
-    let t0 = Instant::now();
-    check_outputs(&render(&chart, dir.path(), "many").unwrap(), "many");
-    let dt = t0.elapsed().as_secs_f64();
-    eprintln!("30 000 markers: {dt:.3} s");
-    // "Well under a second" in release builds; generous for debug builds / loaded machines.
-    let limit = if cfg!(debug_assertions) { 20.0 } else { 1.0 };
-    assert!(dt < limit, "took {dt} s");
+    }
 }
 
 /// Wide lines are split at near-reversals (plotters strokes a wide path as one polygon whose
