@@ -358,6 +358,45 @@ impl Chain {
         }
     }
 
+    /// The guidance law: the ΔV that TCM `k` (schedule index) commands for the estimated miss
+    /// `estimate` = ŷ_k (m, m, s) — the joint plans at TCM-1 (and TCM-2 with TCMs 1–3 joint),
+    /// G_k(ŷ − o_k) otherwise, zero below the minimum burn (module docs, steps 2–4). The Monte
+    /// Carlo flies it on each sample's estimate; LinCov takes its moments over the estimate's
+    /// distribution ([`crate::lincov`]), so the two model one guidance.
+    ///
+    /// # Errors
+    /// [`SampleError`] when a joint optimization fails for this estimate.
+    ///
+    /// # Panics
+    /// Never for `k` within the schedule; `k` past it panics (an internal index).
+    pub fn command(&self, k: usize, estimate: &Vector3<f64>) -> Result<Vector3<f64>, SampleError> {
+        let t = &self.tcms[k];
+        let final_offset = Vector3::zeros();
+        let dv = match (&self.joint3, &self.joint, k) {
+            (Some(j), _, 0) => j.solve_at_tcm1(estimate, &final_offset)?.dv1,
+            (Some(j), _, 1) => j.solve_at_tcm2(estimate, &final_offset)?.dv2,
+            (None, Some(j), 0) => j.solve(estimate, &self.tcms[1].offset)?.dv1,
+            _ => t.gain * (estimate - t.offset),
+        };
+        Ok(if dv.norm() < self.min_burn_m_s {
+            Vector3::zeros()
+        } else {
+            dv
+        })
+    }
+
+    /// The gain G_k and offset o_k when TCM `k` flies the linear law G_k(ŷ − o_k) (up to the
+    /// minimum burn), `None` where a joint plan commands it.
+    pub fn linear_law(&self, k: usize) -> Option<(Matrix3<f64>, Vector3<f64>)> {
+        let joint = match k {
+            0 => self.joint.is_some() || self.joint3.is_some(),
+            1 => self.joint3.is_some(),
+            _ => false,
+        };
+        let t = self.tcms.get(k)?;
+        (!joint).then_some((t.gain, t.offset))
+    }
+
     /// Run one sample with the perigee velocity deficit `deficit_m_s` (0 for a commanded
     /// shutdown; used only with a [`Shutdown`] model); `stream = None` runs the deterministic
     /// chain (no injection, OD or execution errors — the bias only).
@@ -397,19 +436,9 @@ impl Chain {
                     t.od_factor * Vector3::new(z[0], z[1], z[2])
                 }
             };
-            let estimate = t.m * dx + knowledge;
-            let final_offset = Vector3::zeros();
-            let mut dv = match (&self.joint3, &self.joint, k) {
-                (Some(j), _, 0) => j.solve_at_tcm1(&estimate, &final_offset)?.dv1,
-                (Some(j), _, 1) => j.solve_at_tcm2(&estimate, &final_offset)?.dv2,
-                (None, Some(j), 0) => j.solve(&estimate, &self.tcms[1].offset)?.dv1,
-                _ => t.gain * (estimate - t.offset),
-            };
+            let dv = self.command(k, &(t.m * dx + knowledge))?;
             let z3 = normals(&mut stream, 3);
             let ze = [z3[0], z3[1], z3[2]];
-            if dv.norm() < self.min_burn_m_s {
-                dv = Vector3::zeros();
-            }
             let executed = if dv == Vector3::zeros() {
                 dv
             } else if stream.is_some() {

@@ -120,7 +120,7 @@ fn delivery_ellipse(c: (f64, f64), d: &Delivery, k: f64) -> Vec<(f64, f64)> {
 
 /// Figures of `tcm mc`: ΔV histograms per TCM and of the total (`dv_<tcm>`, `dv_total`, with
 /// the 99th percentile marked), and the B-plane after each TCM (`bplane_<tcm>`: samples, the
-/// Monte Carlo 1σ and 3σ ellipses, LinCov's 3σ ellipse, the aimpoint; km).
+/// Monte Carlo 1σ and 3σ ellipses and mean, LinCov's 3σ ellipse and mean, the aimpoint; km).
 ///
 /// # Errors
 /// [`PlotError`] when a figure cannot be written.
@@ -177,6 +177,24 @@ pub fn mc(dir: &Path, r: &McResults, records: &[SampleRecord]) -> Result<(), Plo
                 Rgb(230, 140, 20),
             ),
             Series::star("aimpoint", vec![aim]),
+            Series::markers(
+                format!(
+                    "Monte Carlo mean: {:+.2} km B.R, {:+.2} km B.T off the aimpoint",
+                    m.mean_b_r_km, m.mean_b_t_km
+                ),
+                vec![centre],
+                Rgb(40, 110, 200),
+                Marker::Cross,
+            ),
+            Series::markers(
+                format!(
+                    "LinCov mean: {:+.2} km B.R, {:+.2} km B.T",
+                    l.mean_b_r_km, l.mean_b_t_km
+                ),
+                vec![lin_centre],
+                Rgb(230, 140, 20),
+                Marker::Square,
+            ),
         ];
         if 3.0 * m.smaa_km > 0.2 * ctx.impact_radius_km {
             series.push(Series::line(

@@ -297,9 +297,9 @@ pub fn mc(r: &McResults, seed: u64) -> String {
         ),
     ]);
     let joint = if ctx.joint_tcm3 {
-        "\nTCM-1 and TCM-2 aim at the plan minimizing |dV1| + |dV2| + |dV3| with TCM-2's aimpoint at least mc.tcm2_radial_bias_km radially away (TCMs 1-3 optimized together); LinCov corrects fully at each TCM, so its TCM-1 and TCM-2 rows differ by design.\n"
+        "\nTCM-1 and TCM-2 aim at the plan minimizing |dV1| + |dV2| + |dV3| with TCM-2's aimpoint at least mc.tcm2_radial_bias_km radially away (TCMs 1-3 optimized together); LinCov takes the moments of the same plans.\n"
     } else if ctx.joint_tcm12 {
-        "\nTCM-1 aims at the intermediate target minimizing |dV1| + |dV2| (joint optimization); LinCov corrects fully at TCM-1, so its TCM-1 row differs by design.\n"
+        "\nTCM-1 aims at the intermediate target minimizing |dV1| + |dV2| (joint optimization); LinCov takes the moments of the same plan.\n"
     } else {
         "\n"
     };

@@ -17,8 +17,8 @@ use marsnet_validation::{Check, Tolerance, verify};
 
 #[test]
 fn lincov_and_monte_carlo_delivery_sigmas_agree_within_3_percent() {
-    // The two nonlinear parts of the chain, which LinCov does not model, switched off: the
-    // TCM-1/TCM-2 joint optimization and the minimum-burn threshold.
+    // The two nonlinear parts of the chain switched off (the TCM-1/TCM-2 joint optimization and
+    // the minimum-burn threshold): LinCov's moments are exact for the linear chain.
     let sc = linear_open();
     let d = mc_design(&sc);
     let trials: Vec<u64> = (0..5000).collect();
@@ -281,8 +281,8 @@ fn covariance_inputs_reproduce_the_ellipse_model_and_agree_with_lincov() {
             8,
         ),
     ];
-    let l1 = marsnet_tcm::lincov::run(&Chain::new(&sc, &d).expect("chain"));
-    let l2 = marsnet_tcm::lincov::run(&Chain::new(&alt, &d2).expect("chain"));
+    let l1 = marsnet_tcm::lincov::run(&Chain::new(&sc, &d).expect("chain")).expect("lincov");
+    let l2 = marsnet_tcm::lincov::run(&Chain::new(&alt, &d2).expect("chain")).expect("lincov");
     for (k, (a, b)) in l1.iter().zip(&l2).enumerate() {
         let rows = [
             ("sigma B.R", "km", 1e3),

@@ -56,7 +56,7 @@ pub struct McRun {
 pub fn context(sc: &TcmScenario, d: &TcmDesign, chain: &Chain) -> Result<McContext, McError> {
     let mut det = Vec::new();
     chain.run(None, 0.0, &mut det)?;
-    let lin = lincov::run(chain);
+    let lin = lincov::run(chain)?;
     let lincov = lin
         .iter()
         .map(|r| {

@@ -32,8 +32,9 @@ pub fn mc_design(sc: &TcmScenario) -> TcmDesign {
     d
 }
 
-/// PHX Open with the two nonlinear parts of the chain that LinCov does not model switched
-/// off: the TCM-1/TCM-2 joint optimization and the minimum-burn threshold.
+/// PHX Open with the two nonlinear parts of the chain switched off (the TCM-1/TCM-2 joint
+/// optimization and the minimum-burn threshold), so that the chain is linear and LinCov's
+/// moments are exact.
 pub fn linear_open() -> TcmScenario {
     let mut sc = scenario("phoenix-open");
     sc.mc.joint_tcm12 = false;
