@@ -1,7 +1,8 @@
 //! `tcm` hot paths (20-tcm.md "Performance"): the whole `tcm design` (nominal by differential
 //! correction, STMs at every TCM, biased trajectory and its nonlinear removal, FOM; target
 //! ≤ 2 s), the 5000-sample linear Monte Carlo with its LinCov on a computed design (target
-//! ≤ 1 s), and one sample of the chain.
+//! ≤ 1 s), one sample of the chain, and LinCov alone on PHX Open (TCM-1/2 plan) and Close
+//! (TCMs 1–3 plan, whose TCM-2 plan is solved per mixture component).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use marsnet_scenario::{Source, load};
@@ -34,6 +35,18 @@ fn benches(c: &mut Criterion) {
             i += 1;
             mc::sample(&chain, 7, black_box(i)).expect("sample")
         })
+    });
+    c.bench_function("tcm_lincov_phoenix_open", |b| {
+        b.iter(|| marsnet_tcm::lincov::run(black_box(&chain)).expect("lincov"))
+    });
+    let src = Source::embedded("phoenix-close", "tcm").expect("embedded");
+    let close = load::<TcmScenario>(&src, &[]).expect("loads").scenario;
+    let (eph, launch, arrival) = design::ephemeris(&close).expect("ephemeris");
+    let d_close =
+        design::run_with(&close, &eph, launch, arrival, design::Scope::MonteCarlo).expect("design");
+    let chain_close = Chain::new(&close, &d_close).expect("chain");
+    c.bench_function("tcm_lincov_phoenix_close", |b| {
+        b.iter(|| marsnet_tcm::lincov::run(black_box(&chain_close)).expect("lincov"))
     });
 }
 
