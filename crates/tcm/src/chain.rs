@@ -36,9 +36,18 @@
 //!
 //! Landing-site retargeting at TCM-k (`[mc.retarget]`, [`crate::retarget::mc_case`]): from
 //! TCM-k on the reference is the retargeted trajectory, so the spacecraft arrives at TCM-k
-//! off it by δX_ret = −Φ_k ΔV_ret (ΔV_ret the nonlinear deterministic retargeting), which
-//! TCM-k (with TCM-2 when k = 1 and the joint optimization is on) corrects with the rest. The
-//! retargeted trajectory's STMs and partials are taken equal to the nominal's (linear).
+//! off it by δX_ret, which TCM-k corrects with the rest. The retargeted trajectory's STMs and
+//! partials are taken equal to the nominal's (linear).
+//! * A TCM that corrects it alone: δX_ret = −Φ_k ΔV_ret, ΔV_ret the nonlinear retargeting, so
+//!   the deterministic TCM-k commands exactly ΔV_ret (G_k M_k Φ_k = −I).
+//! * The first TCM of a joint plan (TCM-1 with the joint optimization; TCM-1 or TCM-2 of the
+//!   TCMs 1–3 plan): δX_ret = −Φ_k K_k⁻¹ Δy, whose target-space miss M δX_ret = −Δy is the new
+//!   site's targets on the nominal approach minus the nominal's ([`crate::design::Retarget`]
+//!   `offset`). The plan splits a miss between TCMs; what it must see is the miss itself, and
+//!   the image K_k ΔV_ret of a single-impulse retargeting is not that miss when the single
+//!   impulse is far from linear (PHX Close at ±93° from TCM-1, near the 180° transfer angle:
+//!   82.8 m/s nonlinear against 87.7 m/s linear). Checked against an independent nonlinear
+//!   optimum of the TCM-1/TCM-2 pair (`crates/tcm/tests/crosscheck_python_retarget.rs`).
 //!
 //! Launch-vehicle depletion ([`crate::shutdown`], when PCS < 1): the sample's perigee deficit
 //! Δv_p (drawn by the caller from its own sub-stream) adds δX_deficit = Δv_p · dx_per_m_s to
@@ -311,7 +320,15 @@ impl Chain {
                 .iter()
                 .position(|t| t.name == r.tcm)
                 .ok_or_else(|| RetargetMissing { tcm: r.tcm.clone() })?;
-            Some((k, -(tcms[k].phi_v * r.dv_m_s)))
+            // A TCM of a joint plan gets the retargeting as the target-space miss Δy (the
+            // module docs); a TCM correcting it alone, as its nonlinear ΔV.
+            let in_plan = match k {
+                0 => joint.is_some() || joint3.is_some(),
+                1 => joint3.is_some(),
+                _ => false,
+            };
+            let dv = if in_plan { r.linear_dv_m_s } else { r.dv_m_s };
+            Some((k, -(tcms[k].phi_v * dv)))
         };
         Ok(Self {
             m: d.m,
