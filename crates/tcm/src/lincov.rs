@@ -102,6 +102,21 @@ struct Moments {
     exec: Matrix3<f64>,
 }
 
+/// The points z and weights of the 3-D product of the n-point Gauss–Hermite rule (a over b
+/// over c, the last axis fastest).
+fn product_rule(n: usize) -> Vec<(Vector3<f64>, f64)> {
+    let (nodes, weights) = gauss_hermite(n);
+    let mut out = Vec::with_capacity(n.pow(3));
+    for (a, wa) in nodes.iter().zip(&weights) {
+        for (b, wb) in nodes.iter().zip(&weights) {
+            for (c, wc) in nodes.iter().zip(&weights) {
+                out.push((Vector3::new(*a, *b, *c), wa * wb * wc));
+            }
+        }
+    }
+    out
+}
+
 /// S (S Sᵀ = C) and W = V Λ^-½ on the positive eigenvalues (so C⁺ S = W), for symmetric
 /// positive semi-definite C.
 fn factors(c: &Matrix3<f64>) -> (Matrix3<f64>, Matrix3<f64>) {
@@ -138,6 +153,7 @@ fn linear_moments(
     c_yy: &Matrix3<f64>,
     rules: &Rules,
 ) -> Option<Moments> {
+    // The algebra below needs G invertible (C_yf = G⁻¹ C_uf): the three-target laws.
     g.try_inverse()?;
     let m_u = g * (mu_y - o);
     let c_u = g * c_yy * g.transpose();
@@ -166,15 +182,9 @@ fn linear_moments(
     }
     // Gates over all of N(m_u, C_u), then the ball's share removed.
     let (s, _) = factors(&c_u);
-    let (nodes, weights) = &rules.linear;
     let mut exec = Matrix3::zeros();
-    for (x, wx) in nodes.iter().zip(weights) {
-        for (y, wy) in nodes.iter().zip(weights) {
-            for (z, wz) in nodes.iter().zip(weights) {
-                let u = m_u + s * Vector3::new(*x, *y, *z);
-                exec += chain.gates.covariance(&u) * (wx * wy * wz);
-            }
-        }
+    for (z, wt) in &rules.linear {
+        exec += chain.gates.covariance(&(m_u + s * z)) * *wt;
     }
     let mean = m_u - a;
     let second = c_u + m_u * m_u.transpose() - q;
@@ -193,29 +203,22 @@ fn moments(
     k: usize,
     mu_y: &Vector3<f64>,
     c_yy: &Matrix3<f64>,
-    rule: &(Vec<f64>, Vec<f64>),
+    rule: &[(Vector3<f64>, f64)],
 ) -> Result<Moments, SampleError> {
     let (s, w) = factors(c_yy);
-    let (nodes, weights) = rule;
     let (mut ef, mut eff, mut ezf, mut exec) = (
         Vector3::zeros(),
         Matrix3::zeros(),
         Matrix3::zeros(),
         Matrix3::zeros(),
     );
-    for (a, wa) in nodes.iter().zip(weights) {
-        for (b, wb) in nodes.iter().zip(weights) {
-            for (c, wc) in nodes.iter().zip(weights) {
-                let wt = wa * wb * wc;
-                let z = Vector3::new(*a, *b, *c);
-                let f = chain.command(k, &(mu_y + s * z))?;
-                ef += f * wt;
-                eff += f * f.transpose() * wt;
-                ezf += z * f.transpose() * wt;
-                if f != Vector3::zeros() {
-                    exec += chain.gates.covariance(&f) * wt;
-                }
-            }
+    for &(z, wt) in rule {
+        let f = chain.command(k, &(mu_y + s * z))?;
+        ef += f * wt;
+        eff += f * f.transpose() * wt;
+        ezf += z * f.transpose() * wt;
+        if f != Vector3::zeros() {
+            exec += chain.gates.covariance(&f) * wt;
         }
     }
     Ok(Moments {
@@ -228,10 +231,10 @@ fn moments(
 
 /// The rules of the component updates.
 struct Rules {
-    /// Gauss–Hermite, for the Gates covariance of a linear law.
-    linear: (Vec<f64>, Vec<f64>),
-    /// Gauss–Hermite, for a plan (nonlinear law).
-    plan: (Vec<f64>, Vec<f64>),
+    /// Gauss–Hermite (3-D product), for the Gates covariance of a linear law.
+    linear: Vec<(Vector3<f64>, f64)>,
+    /// Gauss–Hermite (3-D product), for a plan (nonlinear law).
+    plan: Vec<(Vector3<f64>, f64)>,
     /// The unit ball, for the minimum burn.
     ball: Vec<(Vector3<f64>, f64)>,
 }
@@ -244,11 +247,18 @@ struct Component {
     cov: Matrix6<f64>,
 }
 
-/// Mixture moments of the commanded ΔV at one TCM.
+/// Mixture moments of the commanded ΔV at one TCM: E[f] and E[f fᵀ].
 #[derive(Default)]
 struct DvMoments {
     mean: Vector3<f64>,
     second: Matrix3<f64>,
+}
+
+impl DvMoments {
+    /// Cov f.
+    fn cov(&self) -> Matrix3<f64> {
+        self.second - self.mean * self.mean.transpose()
+    }
 }
 
 /// The Gaussian update of one component through TCM `k` (module docs): its mean and
@@ -283,8 +293,8 @@ fn split_at_first(
     chain: &Chain,
     mean: &Vector6<f64>,
     cov: &Matrix6<f64>,
-    rule: &(Vec<f64>, Vec<f64>),
-) -> Result<(Vec<Component>, Moments), SampleError> {
+    points: &[(Vector3<f64>, f64)],
+) -> Result<(Vec<Component>, DvMoments), SampleError> {
     let t = &chain.tcms[0];
     let m: Matrix3x6<f64> = t.m;
     let c_yy = m * cov * m.transpose() + t.od_cov;
@@ -295,15 +305,6 @@ fn split_at_first(
     let gain = cov * m.transpose() * w;
     let conditional = cov - gain * gain.transpose();
     let mu_y = m * mean;
-    let (nodes, weights) = rule;
-    let mut points = Vec::with_capacity(nodes.len().pow(3));
-    for (a, wa) in nodes.iter().zip(weights) {
-        for (b, wb) in nodes.iter().zip(weights) {
-            for (c, wc) in nodes.iter().zip(weights) {
-                points.push((Vector3::new(*a, *b, *c), wa * wb * wc));
-            }
-        }
-    }
     let out: Vec<(Vector3<f64>, Component)> = points
         .par_iter()
         .map(|(z, weight)| {
@@ -329,14 +330,7 @@ fn split_at_first(
         dv.mean += f * c.weight;
         dv.second += f * f.transpose() * c.weight;
     }
-    let out: Vec<Component> = out.into_iter().map(|(_, c)| c).collect();
-    let f = Moments {
-        mean: dv.mean,
-        cov: dv.second - dv.mean * dv.mean.transpose(),
-        gain: Matrix3::zeros(),
-        exec: Matrix3::zeros(),
-    };
-    Ok((out, f))
+    Ok((out.into_iter().map(|(_, c)| c).collect(), dv))
 }
 
 /// The mixture's mean and covariance.
@@ -351,14 +345,22 @@ fn mixture(parts: &[Component]) -> (Vector6<f64>, Matrix6<f64>) {
     (mean, (cov + cov.transpose()) * 0.5)
 }
 
-fn row(chain: &Chain, mu: &Vector6<f64>, p: &Matrix6<f64>, dv: &Moments) -> LinCovRow {
+/// The row of δX ~ (μ, P) after a TCM whose commanded ΔV has mean `dv_mean`, covariance
+/// `dv_cov`.
+fn row(
+    chain: &Chain,
+    mu: &Vector6<f64>,
+    p: &Matrix6<f64>,
+    dv_mean: Vector3<f64>,
+    dv_cov: Matrix3<f64>,
+) -> LinCovRow {
     LinCovRow {
         mean: chain.m * mu,
         cov: chain.m * p * chain.m.transpose(),
         mean_fpa_rad: (chain.g * mu)[(0, 0)],
         sigma_fpa_rad: (chain.g * p * chain.g.transpose())[(0, 0)].max(0.0).sqrt(),
-        dv_mean: dv.mean,
-        dv_cov: dv.cov,
+        dv_mean,
+        dv_cov,
     }
 }
 
@@ -372,13 +374,14 @@ pub fn run(chain: &Chain) -> Result<Vec<LinCovRow>, SampleError> {
         unit_ball(nr, nt, np)
     };
     let mixture_rules = Rules {
-        linear: gauss_hermite(COMPONENT_POINTS),
-        plan: gauss_hermite(COMPONENT_PLAN_POINTS),
+        linear: product_rule(COMPONENT_POINTS),
+        plan: product_rule(COMPONENT_PLAN_POINTS),
         ball: ball.clone(),
     };
+    let single = product_rule(SINGLE_POINTS);
     let single_rules = Rules {
-        linear: gauss_hermite(SINGLE_POINTS),
-        plan: gauss_hermite(SINGLE_POINTS),
+        linear: single.clone(),
+        plan: single,
         ball,
     };
     let mut mu: Vector6<f64> = chain.bias_dx;
@@ -394,14 +397,14 @@ pub fn run(chain: &Chain) -> Result<Vec<LinCovRow>, SampleError> {
             cov: p,
         };
         let f = update(chain, 0, &mut one, &single_rules)?;
-        rows.push(row(chain, &one.mean, &one.cov, &f));
+        rows.push(row(chain, &one.mean, &one.cov, f.mean, f.cov));
         vec![one]
     } else {
-        let (fine, f1) = split_at_first(chain, &mu, &p, &gauss_hermite(FIRST_ROW_POINTS))?;
+        let (fine, f1) = split_at_first(chain, &mu, &p, &product_rule(FIRST_ROW_POINTS))?;
         let (m1, p1) = mixture(&fine);
         drop(fine);
-        rows.push(row(chain, &m1, &p1, &f1));
-        split_at_first(chain, &mu, &p, &gauss_hermite(SPLIT_POINTS))?.0
+        rows.push(row(chain, &m1, &p1, f1.mean, f1.cov()));
+        split_at_first(chain, &mu, &p, &product_rule(SPLIT_POINTS))?.0
     };
     let collapse_at = mixture_tcms(chain);
     for k in 1..chain.tcms.len() {
@@ -435,13 +438,7 @@ pub fn run(chain: &Chain) -> Result<Vec<LinCovRow>, SampleError> {
             dv.second += (f.cov + f.mean * f.mean.transpose()) * c.weight;
         }
         let (mk, pk) = mixture(&parts);
-        let f = Moments {
-            mean: dv.mean,
-            cov: dv.second - dv.mean * dv.mean.transpose(),
-            gain: Matrix3::zeros(),
-            exec: Matrix3::zeros(),
-        };
-        rows.push(row(chain, &mk, &pk, &f));
+        rows.push(row(chain, &mk, &pk, dv.mean, dv.cov()));
     }
     Ok(rows)
 }
